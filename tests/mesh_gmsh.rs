@@ -88,8 +88,48 @@ fn hybrid_fixture_has_all_cell_types_and_exact_box_geometry() {
 }
 
 #[test]
-fn shipped_binary_fluid_mesh_reads_with_its_patches() {
+fn shipped_hexahedral_fluid_mesh_reads_with_its_patches() {
     let m = read_fluid_file(&root("meshes/rod_fluid.msh")).unwrap();
+    // meshes/rod_fluid.geo defaults: 4 nc = 32 cells around the half circumference,
+    // nr = 20 to the far field, nq = 3 core-to-rod, nx = 20 along the rod, ne = 8 per
+    // end region; the core quad is 2nc × nc = 16 × 8. Cross-section of an end region:
+    // 32·20 + 32·3 + 128 = 864 cells.
+    let (around, section) = (32, 864);
+    assert_eq!(m.n_cells(), around * 20 * 20 + 2 * 8 * section);
+    assert_eq!(count(&m, CellKind::Hex), m.n_cells());
+    // Rod: the cone (32 × 20) and both end faces (inner ring 32 × 3 + core 128).
+    assert_eq!(
+        m.patch("rod").unwrap().len,
+        around * 20 + 2 * (around * 3 + 128)
+    );
+    // Far field: the outer cylinder over 20 + 2·8 axial cells and both caps.
+    assert_eq!(m.patch("farfield").unwrap().len, around * 36 + 2 * section);
+    // Symmetry: two radial planes (20 cells deep) along the rod; in the end regions
+    // also the two core-to-rod planes (3) and the core edge (16).
+    assert_eq!(
+        m.patch("symmetry").unwrap().len,
+        2 * 20 * 20 + 2 * 8 * (2 * 23 + 16)
+    );
+    assert_closed(&m);
+    // The bilinear faces are inscribed in the exact surfaces: 32 chords per half
+    // circle lose 1 − sin(θ)/θ ≈ θ²/6 = 0.05 % (θ = π/32) of the area.
+    let rod = common::paper_rod();
+    let exact = 0.5 * (rod.lateral_area() + rod.end_areas());
+    let a = patch_area(&m, "rod");
+    assert!(a < exact && a > 0.998 * exact, "rod area {a} vs {exact}");
+    let s: Vec3 = m
+        .patch("symmetry")
+        .unwrap()
+        .faces()
+        .map(|f| m.face_area[f])
+        .sum();
+    assert!(s.y < 0.0 && s.x.abs() < 1e-12 && s.z.abs() < 1e-12);
+}
+
+#[test]
+fn binary_tetrahedral_fluid_mesh_reads_with_its_patches() {
+    // tests/data/rod_fluid_tet.geo at hw = 1.5 mm.
+    let m = read_fluid_file(&root("tests/data/rod_fluid_tet.msh")).unwrap();
     // meshio: 8678 tetra; rod 634, farfield 718, symmetry 1268 triangles.
     assert_eq!(m.n_cells(), 8678);
     assert_eq!(count(&m, CellKind::Tet), 8678);
@@ -183,7 +223,7 @@ fn truncated_file_is_a_clear_error() {
             "cut at {cut}: {e}"
         );
     }
-    let bin = std::fs::read(root("meshes/rod_fluid.msh")).unwrap();
+    let bin = std::fs::read(root("tests/data/rod_fluid_tet.msh")).unwrap();
     let e = read_fluid(&bin[..bin.len() * 2 / 3]).unwrap_err();
     assert!(matches!(e, GmshError::Parse(_)), "{e}");
 }
@@ -255,7 +295,7 @@ fn corrupted_bytes_never_panic() {
     // entities, nodes, elements): every variant must come back as Ok or Err.
     let files = [
         std::fs::read(root("tests/data/hybrid.msh")).unwrap(),
-        std::fs::read(root("meshes/rod_fluid.msh")).unwrap(),
+        std::fs::read(root("tests/data/rod_fluid_tet.msh")).unwrap(),
     ];
     for bytes in &files {
         for k in 1..60u64 {
