@@ -170,11 +170,15 @@ fn newton_parts(
         bch.iter(|| pool.install(|| assemble(&mut jac)))
     });
     let mut ilu = BlockIlu::new(&jac);
+    let mut lu = jac.clone();
     g.bench_function("newton_ilu0_factor", |bch| {
-        bch.iter(|| pool.install(|| ilu.factor(&jac)))
+        bch.iter(|| {
+            lu.val.copy_from_slice(&jac.val);
+            pool.install(|| ilu.factor(&mut lu))
+        })
     });
     g.bench_function("newton_ilu0_solve", |bch| {
-        bch.iter(|| pool.install(|| ilu.solve(&ws.residual, &mut b.du)))
+        bch.iter(|| pool.install(|| ilu.solve(&lu, &ws.residual, &mut b.du)))
     });
     let mut krylov = Krylov::new(mesh, 30);
     let sys = NewtonSystem {
@@ -191,7 +195,7 @@ fn newton_parts(
     g.bench_function("newton_fgmres30", |bch| {
         bch.iter(|| {
             pool.install(|| {
-                let mut pre = |v: &[Cons], z: &mut [Cons]| ilu.solve(v, z);
+                let mut pre = |v: &[Cons], z: &mut [Cons]| ilu.solve(&lu, v, z);
                 krylov.solve(&sys, 1e-2, &mut b.du, &mut pre)
             })
         })

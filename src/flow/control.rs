@@ -4,7 +4,7 @@
 
 use super::flux::FluxScheme;
 use super::gas::Cons;
-use super::settings::Numerics;
+use super::settings::{Numerics, TimeScheme};
 use super::FlowError;
 use crate::Vec3;
 
@@ -86,6 +86,21 @@ impl Cfl {
             ser,
             prev_norm: f64::INFINITY,
         }
+    }
+
+    /// The CFL range and law of `scheme` (SER for Newton).
+    pub fn for_scheme(scheme: TimeScheme, num: &Numerics) -> Self {
+        let (start, cap) = super::stepper::cfl_range(scheme, num);
+        Self::new(start, cap, scheme == TimeScheme::Newton)
+    }
+
+    /// Hands the iteration to `scheme`'s CFL range and law, keeping the CFL reached
+    /// and the retries spent (each has halved the cap).
+    pub fn switch_scheme(&mut self, scheme: TimeScheme, num: &Numerics) {
+        let next = Self::for_scheme(scheme, num);
+        self.cap = next.cap * 0.5f64.powi(self.retries as i32);
+        self.ser = next.ser;
+        self.cfl = self.cfl.clamp(next.cfl, next.cap);
     }
 
     /// Forgets the last residual (a new phase or a restart).

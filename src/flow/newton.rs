@@ -15,7 +15,8 @@ use super::residual::Workspace;
 use super::stepper::{apply_update, local_diagonal, StepContext, Stepper};
 use crate::mesh::FluidMesh;
 
-/// Assembled Jacobian, its factors and the Krylov space, allocated once per solve.
+/// Assembled Jacobian (factorised in place), its pivots and the Krylov space,
+/// allocated once per solve.
 pub struct NewtonStepper {
     jac: BlockMatrix,
     ilu: BlockIlu,
@@ -57,7 +58,7 @@ impl Stepper for NewtonStepper {
             u,
             &self.time_diag,
         );
-        if !self.ilu.factor(&self.jac) {
+        if !self.ilu.factor(&mut self.jac) {
             // A singular pivot: no step this time (the CFL controller cuts back).
             return Some(0);
         }
@@ -75,8 +76,8 @@ impl Stepper for NewtonStepper {
             diag: &self.weight,
             scale: cx.u_scale,
         };
-        let ilu = &self.ilu;
-        let mut precond = |v: &[Cons], z: &mut [Cons]| ilu.solve(v, z);
+        let (ilu, lu) = (&self.ilu, &self.jac);
+        let mut precond = |v: &[Cons], z: &mut [Cons]| ilu.solve(lu, v, z);
         let rel = self
             .krylov
             .solve(&sys, cx.num.newton_krylov_tol, &mut self.du, &mut precond);

@@ -206,9 +206,16 @@ pub fn solve(
     let mut reference = state.reference_residual;
     let warm = reference.is_some();
     let mut stepper = stepper::for_scheme(num.time_scheme, mesh, &pb.disc, num);
-    let (cfl_start, cfl_cap) = stepper::cfl_range(num.time_scheme, num);
-    let ser = num.time_scheme == TimeScheme::Newton;
-    let mut cfl = Cfl::new(cfl_start, cfl_cap, ser);
+    // Newton marches the first-order start-up with LU-SGS: while the bow shock
+    // forms, the update limit, not the linear solve, sets the pace, and an LU-SGS
+    // iteration costs a few per cent of a Newton one.
+    let mut startup = (num.time_scheme == TimeScheme::Newton && !warm)
+        .then(|| stepper::for_scheme(TimeScheme::LuSgs, mesh, &pb.disc, num));
+    let scheme_now = |startup: &Option<_>| match startup {
+        Some(_) => TimeScheme::LuSgs,
+        None => num.time_scheme,
+    };
+    let mut cfl = Cfl::for_scheme(scheme_now(&startup), num);
     let mut good = GoodState::new(&u, &ws.nu_tilde);
     let mut settled = ForceSettled::new(num.cd_tolerance, num.cd_window);
     let mut phases = Phases::new(warm);
@@ -218,6 +225,9 @@ pub fn solve(
         if phases.advance(num, drop) {
             drop = f64::NAN;
             cfl.reset_history();
+            if phases.is_final() && startup.take().is_some() {
+                cfl.switch_scheme(num.time_scheme, num);
+            }
             continue;
         }
         let opt = pb.options(&phases);
@@ -274,7 +284,10 @@ pub fn solve(
             cfl: cfl.cfl,
             u_scale: pb.u_scale,
         };
-        let bad = stepper.step(&cx, &mut u, &mut ws);
+        let bad = startup
+            .as_mut()
+            .unwrap_or(&mut stepper)
+            .step(&cx, &mut u, &mut ws);
         if let (Some(sa), None) = (&mut sa, bad) {
             sa.step(
                 mesh,
