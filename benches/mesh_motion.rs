@@ -1,5 +1,7 @@
 //! Mesh-motion set-up (assembly + two multigrid hierarchies) and one solve (three
-//! AMG-preconditioned CG solves) on the medium rod fluid preset (242 k cells).
+//! AMG-preconditioned CG solves) on the medium rod fluid preset (242 k cells),
+//! from zero (`solve`) and warm-started from the field of a 10 % smaller wall
+//! motion, as the next coupling iteration does (`solve_warm`).
 //! Run: `cargo bench --bench mesh_motion`.
 
 use aerorod::case::MeshPreset;
@@ -28,17 +30,24 @@ fn bench(c: &mut Criterion) {
         b.iter(|| MeshMotion::new(&mesh, &settings).expect("motion"))
     });
     let motion = MeshMotion::new(&mesh, &settings).expect("motion");
-    // A 0.5 mm parabolic bend with a little axial and lateral motion.
-    let wall: Vec<Vec3> = motion
-        .wall_nodes()
-        .iter()
-        .map(|&v| {
-            let xi = (mesh.nodes[v].x / rod.length).clamp(0.0, 1.0);
-            let w = 2e-3 * xi * (1.0 - xi);
-            Vec3::new(1e-2 * w, 0.1 * w, w)
-        })
-        .collect();
+    // A 0.5 mm (× scale) parabolic bend with a little axial and lateral motion.
+    let bend = |scale: f64| -> Vec<Vec3> {
+        motion
+            .wall_nodes()
+            .iter()
+            .map(|&v| {
+                let xi = (mesh.nodes[v].x / rod.length).clamp(0.0, 1.0);
+                let w = scale * 2e-3 * xi * (1.0 - xi);
+                Vec3::new(1e-2 * w, 0.1 * w, w)
+            })
+            .collect()
+    };
+    let wall = bend(1.0);
     g.bench_function("solve", |b| b.iter(|| motion.solve(&wall).expect("solve")));
+    let previous = motion.solve(&bend(1.0 / 1.1)).expect("solve");
+    g.bench_function("solve_warm", |b| {
+        b.iter(|| motion.solve_from(&wall, Some(&previous)).expect("solve"))
+    });
     g.finish();
 }
 

@@ -3,7 +3,8 @@
 //! untouched and has converged after one iteration; a run stopped after two
 //! iterations and resumed from its checkpoint repeats the uninterrupted run
 //! (same state ⇒ same arithmetic: agreement to 1e-8 asked, bit-identical expected);
-//! the interface map conserves force and moment (1e-10).
+//! the interface map conserves force and moment (1e-10); every iteration that
+//! moves the mesh reports its mesh-motion CG iterations.
 
 mod common;
 
@@ -149,4 +150,28 @@ fn resumed_run_repeats_the_uninterrupted_one() {
         assert!(ra["map_moment_error"].as_f64().unwrap() < 1e-10);
     }
     assert_eq!(a["coefficients"], b["coefficients"]);
+}
+
+#[test]
+fn history_reports_the_mesh_motion_cg_iterations() {
+    let dir = tempfile::tempdir().unwrap();
+    small_case(
+        dir.path(),
+        "[coupling]\nmax_iterations = 3\nflow_iterations = 20\n",
+    );
+    let s = run(dir.path(), &[]);
+    let h = s["coupling"]["history"].as_array().unwrap();
+    assert_eq!(h.len(), 3);
+    // Iteration 0 runs on the undeformed mesh: no mesh-motion solve.
+    assert!(h[0]["mesh_motion_cg_iterations"].is_null(), "{}", h[0]);
+    for r in &h[1..] {
+        let it: Vec<u64> = r["mesh_motion_cg_iterations"]
+            .as_array()
+            .unwrap_or_else(|| panic!("{r}"))
+            .iter()
+            .map(|v| v.as_u64().unwrap())
+            .collect();
+        assert_eq!(it.len(), 3);
+        assert!(it.iter().any(|&n| n > 0), "{it:?}");
+    }
 }

@@ -1,9 +1,11 @@
 //! Diffusion-based mesh motion. Exact answers: a zero wall displacement leaves
 //! the mesh bit-identical; with constant diffusivity (α = 0) the P1 solution
 //! reproduces a linear field exactly (it is harmonic and in the FE space), on
-//! every cell kind; prescribed translations and bendings keep all cells valid.
+//! every cell kind; prescribed translations and bendings keep all cells valid;
+//! a warm start agrees with a cold one (to the CG tolerance) and a zero wall
+//! displacement gives exactly zero from any initial guess.
 
-use aerorod::coupling::mesh_motion::{displace, MeshMotion, MotionSettings};
+use aerorod::coupling::mesh_motion::{displace, MeshMotion, MotionError, MotionSettings};
 use aerorod::mesh::{structured_hex, structured_mixed, FluidMesh};
 use aerorod::Vec3;
 use std::f64::consts::PI;
@@ -116,4 +118,45 @@ fn unassigned_patch_and_tilted_slip_plane_are_errors() {
     tilted.slip.push("ends".into());
     let err = MeshMotion::new(&mesh, &tilted).err().unwrap();
     assert!(err.to_string().contains("not a plane y = const"), "{err}");
+}
+
+#[test]
+fn warm_start_agrees_with_a_cold_start_in_fewer_iterations() {
+    let mesh = half_annulus(0.002, 0.03, 0.05, [16, 24, 10]);
+    let motion = MeshMotion::new(&mesh, &settings(1.5)).unwrap();
+    // The next coupling iteration's wall motion: a slightly larger bend, tilted.
+    let bend = |a: f64, tilt: f64| -> Vec<Vec3> {
+        motion
+            .wall_nodes()
+            .iter()
+            .map(|&v| {
+                let xi = mesh.nodes[v].x / 0.05;
+                Vec3::new(0.0, 0.1 * tilt * xi, a * xi * (1.0 - xi) + tilt * xi)
+            })
+            .collect()
+    };
+    let (previous, _) = motion.solve_from(&bend(1e-3, 0.0), None).unwrap();
+    let next = bend(1.01e-3, 1e-6);
+    let (cold, cold_stats) = motion.solve_from(&next, None).unwrap();
+    let (warm, warm_stats) = motion.solve_from(&next, Some(&previous)).unwrap();
+    assert_eq!(motion.last_stats(), Some(warm_stats));
+    let scale = cold.iter().map(|v| v.norm()).fold(0.0, f64::max);
+    let diff = cold
+        .iter()
+        .zip(&warm)
+        .map(|(a, b)| (a - b).norm())
+        .fold(0.0, f64::max);
+    assert!(diff <= 1e-8 * scale, "{diff} of {scale}");
+    assert!(
+        warm_stats.iterations[2] < cold_stats.iterations[2],
+        "{warm_stats:?} vs {cold_stats:?}"
+    );
+    // Zero wall motion from a nonzero guess: exactly zero.
+    let zero = vec![Vec3::zeros(); motion.wall_nodes().len()];
+    let (d, stats) = motion.solve_from(&zero, Some(&previous)).unwrap();
+    assert!(d.iter().all(|v| *v == Vec3::zeros()));
+    assert_eq!(stats.iterations, [0, 0, 0]);
+    // A guess for another mesh is an error, not a panic.
+    let err = motion.solve_from(&next, Some(&previous[1..])).unwrap_err();
+    assert!(matches!(err, MotionError::GuessSize { .. }), "{err}");
 }

@@ -128,6 +128,7 @@ fn a_checkpoint_of_another_case_is_refused_naming_the_change() {
             nu_tilde: vec![],
         },
         wall_displacement: vec![aerorod::Vec3::zeros(); 4],
+        mesh_displacement: vec![],
         relaxation: aerorod::coupling::driver::Relaxer::Constant(
             aerorod::coupling::relaxation::Constant { omega: 0.5 },
         ),
@@ -145,6 +146,54 @@ fn a_checkpoint_of_another_case_is_refused_naming_the_change() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("flow_cons"), "{e}");
+}
+
+/// The mesh-motion warm start is part of the checkpoint; a checkpoint written
+/// before warm starts (no `mesh_displacement` array) is still read (the next
+/// mesh-motion solve starts from zero), and a field of the wrong size is refused.
+#[test]
+fn the_mesh_displacement_is_checkpointed_and_optional() {
+    use aerorod::coupling::driver::{FsiState, Relaxer};
+    use aerorod::io::checkpoint::{read_checkpoint, write_checkpoint};
+    use aerorod::Vec3;
+    let a = resume::fingerprint(&case(MINIMAL).unwrap().spec, 10, 30);
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("checkpoint.bin");
+    let nodal: Vec<Vec3> = (0..7)
+        .map(|i| Vec3::new(1e-4 * i as f64, -1e-9, 0.3))
+        .collect();
+    let state = FsiState {
+        next_iteration: 2,
+        flow: aerorod::flow::FlowState {
+            cons: vec![[1.0, 0.0, 0.0, 0.0, 2.5e5]; 10],
+            reference_residual: Some(1.0),
+            nu_tilde: vec![],
+        },
+        wall_displacement: vec![Vec3::new(0.0, 0.0, 1e-5); 4],
+        mesh_displacement: nodal.clone(),
+        relaxation: Relaxer::Constant(aerorod::coupling::relaxation::Constant { omega: 0.5 }),
+        history: vec![],
+        converged: false,
+    };
+    write_checkpoint(&path, &resume::to_checkpoint(&state, a.clone())).unwrap();
+    let back = resume::from_checkpoint(&path, &a, 10, 4).unwrap();
+    assert_eq!(back.mesh_displacement, nodal);
+    assert!(resume::check_mesh_displacement(&back, &path, 7).is_ok());
+    let e = resume::check_mesh_displacement(&back, &path, 8)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("mesh_displacement") && e.contains("8 nodes"),
+        "{e}"
+    );
+    // An older checkpoint: the same file without the array.
+    let mut old = read_checkpoint(&path).unwrap();
+    old.arrays.remove("mesh_displacement");
+    write_checkpoint(&path, &old).unwrap();
+    let back = resume::from_checkpoint(&path, &a, 10, 4).unwrap();
+    assert!(back.mesh_displacement.is_empty());
+    assert_eq!(back.wall_displacement, state.wall_displacement);
+    assert!(resume::check_mesh_displacement(&back, &path, 7).is_ok());
 }
 
 /// Before: `flow` failed only after the whole solve; `kinematics` said only

@@ -183,10 +183,16 @@ fn start_state(problem: &CoupledProblem, out: &Path, resume: bool) -> Result<Opt
     Ok(Some(s))
 }
 
+/// The mesh-motion CG iterations of a record, `x/y/z`, or `-` when the mesh did not move.
+fn motion_iterations(r: &IterationRecord) -> String {
+    r.mesh_motion_cg_iterations
+        .map_or("-".into(), |[x, y, z]| format!("{x}/{y}/{z}"))
+}
+
 /// One console line per coupling iteration.
 fn iteration_line(r: &IterationRecord) -> String {
     format!(
-        "  iteration {:2}: C_D {:.5}  w_max {:.5} mm at {:.1} mm  d-residual {:.2e}  omega {:.3}  flow {} it ({:.1e})  {:.1} s",
+        "  iteration {:2}: C_D {:.5}  w_max {:.5} mm at {:.1} mm  d-residual {:.2e}  omega {:.3}  flow {} it ({:.1e})  motion CG {} it  {:.1} s",
         r.iteration,
         r.cd,
         r.max_deflection_m * 1e3,
@@ -195,6 +201,7 @@ fn iteration_line(r: &IterationRecord) -> String {
         r.relaxation_factor,
         r.flow_iterations,
         r.flow_residual_drop,
+        motion_iterations(r),
         r.wall_time_s
     )
 }
@@ -228,9 +235,10 @@ fn iterate(problem: &mut CoupledProblem, out: &Path, state: FsiState) -> Result<
                 let t = Instant::now();
                 let r = view.record;
                 *last.lock().unwrap_or_else(|e| e.into_inner()) = format!(
-                    "  | last: w_max {:.4} mm, residual {:.1e}",
+                    "  | last: w_max {:.4} mm, residual {:.1e}, motion CG {}",
                     r.max_deflection_m * 1e3,
-                    r.displacement_residual
+                    r.displacement_residual,
+                    motion_iterations(r)
                 );
                 bar.suspend(|| emit(&format!("{}\n", iteration_line(r))))
                     .map_err(|e| format!("{e:#}"))?;

@@ -10,13 +10,18 @@
 //! ‖d̃ − d_k‖ / ‖d̃‖ < tolerance and |C_D,k − C_D,k−1| < cd_tolerance.
 //! Everything needed to continue is in [`FsiState`], which the observer may
 //! checkpoint: a resumed run repeats exactly what an uninterrupted one does.
+//!
+//! Mesh motion is warm-started: the conjugate gradients of iteration k start from
+//! the node displacements of the mesh-motion solve of iteration k − 1, which
+//! [`FsiState::mesh_displacement`] carries (also through a checkpoint, so that a
+//! resumed run starts its first solve from the same guess as the uninterrupted one).
 
 use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
 use super::interface_map::{InterfaceMap, LoadFace, LoadRule, MapError};
-use super::mesh_motion::{displace, MeshMotion, MotionError, MotionSettings};
+use super::mesh_motion::{displace, MeshMotion, MotionError, MotionSettings, MotionStats};
 use super::relaxation::{Aitken, Constant, Relaxation};
 use crate::flow::forces::{mirror_image, with_mirror_images};
 use crate::flow::{self, FlowError, FlowResult, FlowSettings, FlowState, Progress};
@@ -111,6 +116,11 @@ pub struct IterationRecord {
     pub solid_time_s: f64,
     pub motion_time_s: f64,
     pub wall_time_s: f64,
+    /// CG iterations of the mesh-motion solve that moved the mesh to d_k, per
+    /// component (x, y, z); none when the mesh was not moved (a fresh start).
+    /// Absent from the histories of older checkpoints.
+    #[serde(default)]
+    pub mesh_motion_cg_iterations: Option<[usize; 3]>,
 }
 
 /// Everything needed to continue the loop (checkpointed after each iteration).
@@ -121,6 +131,10 @@ pub struct FsiState {
     pub flow: FlowState,
     /// d at the fluid wall nodes (in [`Interface::wall_nodes`] order) for the next flow solve.
     pub wall_displacement: Vec<Vec3>,
+    /// Node displacements of the whole fluid mesh from the latest mesh-motion
+    /// solve, the initial guess of the next one; empty before the first solve
+    /// (and in checkpoints written before warm starts): that solve starts from zero.
+    pub mesh_displacement: Vec<Vec3>,
     pub relaxation: Relaxer,
     pub history: Vec<IterationRecord>,
     pub converged: bool,
@@ -231,19 +245,24 @@ impl Interface {
         Ok(with_mirror_images(&forces.face_forces, self.mirrored))
     }
 
-    /// Moves the fluid mesh to the reference plus the motion of wall displacement `d`.
+    /// Moves the fluid mesh to the reference plus the motion of wall displacement
+    /// `d`, solved from the node displacements `guess` (empty: from zero); returns
+    /// the node displacements and what the solve did.
     fn move_mesh(
         &self,
         mesh: &mut FluidMesh,
         d: &[Vec3],
+        guess: &[Vec3],
         iteration: usize,
-    ) -> Result<(), FsiError> {
-        let nodal = self
+    ) -> Result<(Vec<Vec3>, MotionStats), FsiError> {
+        let guess = (!guess.is_empty()).then_some(guess);
+        let (nodal, stats) = self
             .motion
-            .solve(d)
+            .solve_from(d, guess)
             .map_err(|source| FsiError::Motion { iteration, source })?;
         displace(mesh, &self.reference_nodes, &nodal)
-            .map_err(|source| FsiError::Mesh { iteration, source })
+            .map_err(|source| FsiError::Mesh { iteration, source })?;
+        Ok((nodal, stats))
     }
 }
 
@@ -300,9 +319,14 @@ pub fn run(
         let k = state.next_iteration;
         let t_start = Instant::now();
         // Iteration k starts by moving the mesh to d_k (nothing to do on a fresh
-        // start; a resumed run starts from the reference mesh).
+        // start; a resumed run starts from the reference mesh), warm-started from
+        // the previous solve.
+        let mut motion_iterations = None;
         if k > 0 || norm(&state.wall_displacement) > 0.0 {
-            interface.move_mesh(mesh, &state.wall_displacement, k)?;
+            let (nodal, stats) =
+                interface.move_mesh(mesh, &state.wall_displacement, &state.mesh_displacement, k)?;
+            state.mesh_displacement = nodal;
+            motion_iterations = Some(stats.iterations);
         }
         let motion_time = t_start.elapsed().as_secs_f64();
         let mut settings = flow_settings.clone();
@@ -403,6 +427,7 @@ pub fn run(
             solid_time_s: solid_time,
             motion_time_s: motion_time,
             wall_time_s: t_start.elapsed().as_secs_f64(),
+            mesh_motion_cg_iterations: motion_iterations,
         });
         state.flow = flow.state.clone();
         state.wall_displacement = next;

@@ -17,14 +17,17 @@
 //! hierarchy is built for each of the two scalar systems (x/z with slip nodes free,
 //! y with slip nodes fixed), and each [`MeshMotion::solve`] runs preconditioned
 //! conjugate gradients per component (crate::linalg), optionally warm-started
-//! from a previous displacement ([`MeshMotion::solve_from`]). A zero wall
-//! displacement gives exactly zero (the right-hand side vanishes).
+//! from a previous displacement ([`MeshMotion::solve_from`]; the guess is first
+//! scaled by the energy-optimal factor, which absorbs a change of amplitude of the
+//! wall motion). A zero wall displacement gives exactly zero (the right-hand side
+//! vanishes), whatever the guess.
 
 use std::sync::Mutex;
 use std::time::Instant;
 
 use rayon::prelude::*;
 
+use crate::linalg::csr::dot;
 use crate::linalg::{pcg, Amg, AmgOptions, CsrMatrix};
 use crate::mesh::{wall_distance, CellKind, FluidMesh, MeshError};
 use crate::Vec3;
@@ -400,7 +403,23 @@ impl ComponentSolver {
             + 8 * self.free.len()
     }
 
-    /// Solves for component `comp` of `d` at the free nodes, from `guess` or zero.
+    /// The multiple α g of the guess `g` closest to the solution of A x = `b` in the
+    /// energy norm, α = gᵀb / gᵀAg (one matrix–vector product): successive coupling
+    /// iterations mostly change the amplitude of the wall motion, which this absorbs.
+    /// `g` itself when gᵀAg is not positive (g = 0).
+    fn scaled_guess(&self, mut g: Vec<f64>, b: &[f64]) -> Vec<f64> {
+        let mut ag = vec![0.0; g.len()];
+        self.a.matvec(&g, &mut ag);
+        let gag = dot(&g, &ag);
+        if gag > 0.0 && gag.is_finite() {
+            let alpha = dot(&g, b) / gag;
+            g.iter_mut().for_each(|v| *v *= alpha);
+        }
+        g
+    }
+
+    /// Solves for component `comp` of `d` at the free nodes, from `guess` (scaled by
+    /// [`Self::scaled_guess`]) or zero.
     fn solve(
         &self,
         d: &mut [Vec3],
@@ -414,7 +433,7 @@ impl ComponentSolver {
             b[r] -= k * wall[w][comp];
         }
         let mut x: Vec<f64> = match guess {
-            Some(g) => self.free.iter().map(|&v| g[v][comp]).collect(),
+            Some(g) => self.scaled_guess(self.free.iter().map(|&v| g[v][comp]).collect(), &b),
             None => vec![0.0; self.free.len()],
         };
         let out = pcg(
@@ -512,8 +531,9 @@ impl MeshMotion {
     }
 
     /// As [`MeshMotion::solve`], warm-started from `guess` (node displacements, e.g.
-    /// those of the previous coupling iteration); also returns what the solve did.
-    /// The result differs from a cold start only within the CG tolerance.
+    /// those of the previous coupling iteration; CG starts from its energy-optimal
+    /// multiple, per component); also returns what the solve did. The result
+    /// differs from a cold start only within the CG tolerance.
     pub fn solve_from(
         &self,
         wall_displacement: &[Vec3],

@@ -101,6 +101,7 @@ impl<'s> CoupledProblem<'s> {
             next_iteration: 0,
             flow: self.flow.initial_state(),
             wall_displacement: vec![Vec3::zeros(); self.interface.wall_nodes().len()],
+            mesh_displacement: Vec::new(),
             relaxation: match c.relaxation {
                 RelaxationKind::Aitken => Relaxer::Aitken(Aitken::new(c.initial_relaxation)),
                 RelaxationKind::Constant => Relaxer::Constant(Constant {
@@ -123,12 +124,14 @@ impl<'s> CoupledProblem<'s> {
 
     /// The state saved in a checkpoint of this run (refused if it belongs to another case).
     pub fn resumed_state(&self, path: &std::path::Path) -> Result<FsiState, ProblemError> {
-        Ok(resume::from_checkpoint(
+        let state = resume::from_checkpoint(
             path,
             &self.fingerprint(),
             self.flow.mesh().n_cells(),
             self.interface.wall_nodes().len(),
-        )?)
+        )?;
+        resume::check_mesh_displacement(&state, path, self.flow.mesh().n_nodes())?;
+        Ok(state)
     }
 
     /// Runs coupling iterations from `state` to equilibrium or the iteration cap.

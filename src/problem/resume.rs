@@ -1,4 +1,7 @@
 //! Checkpoints of the coupled run and the guard on resuming them: a checkpoint
+//! holds the whole coupling state (flow, wall and mesh displacements, relaxation,
+//! history); the mesh displacement (the warm start of the next mesh-motion solve)
+//! is optional, absent from checkpoints written before warm starts. A checkpoint
 //! carries the case keys that determine the solution (geometry, material, free
 //! stream, meshes, numerics, coupling set-up); `--resume` refuses one written for
 //! a different case and names every key that changed. Iteration caps and
@@ -12,7 +15,7 @@ use crate::case::CaseSpec;
 use crate::coupling::driver::FsiState;
 use crate::flow::FlowState;
 use crate::io::checkpoint::{read_checkpoint, Checkpoint, CheckpointError};
-use crate::{flatten_vec3, to_vec3s};
+use crate::{flatten_vec3, to_vec3s, Vec3};
 
 /// Keys that may change between a run and its resumption (dotted case keys).
 const MAY_CHANGE: [&str; 11] = [
@@ -117,6 +120,9 @@ pub fn flow_checkpoint(state: &FlowState, case: Value) -> Checkpoint {
     flow_checkpoint_with(state, case, json!({}))
 }
 
+/// Checkpoint array of the fluid node displacements ([`FsiState::mesh_displacement`]).
+const MESH_DISPLACEMENT: &str = "mesh_displacement";
+
 /// The checkpoint of a coupled-run `state` for a case with fingerprint `case`.
 pub fn to_checkpoint(state: &FsiState, case: Value) -> Checkpoint {
     let meta = json!({
@@ -130,6 +136,12 @@ pub fn to_checkpoint(state: &FsiState, case: Value) -> Checkpoint {
         "wall_displacement".into(),
         flatten_vec3(&state.wall_displacement),
     );
+    if !state.mesh_displacement.is_empty() {
+        c.arrays.insert(
+            MESH_DISPLACEMENT.into(),
+            flatten_vec3(&state.mesh_displacement),
+        );
+    }
     c
 }
 
@@ -209,8 +221,44 @@ fn flow_state(c: &Checkpoint, path: &str, cells: usize) -> Result<FlowState, Res
     })
 }
 
+/// The optional fluid node displacements of checkpoint `c`: empty when absent
+/// (an older checkpoint: the next mesh-motion solve starts from zero).
+fn mesh_displacement(c: &Checkpoint, path: &str) -> Result<Vec<Vec3>, ResumeError> {
+    match c.arrays.get(MESH_DISPLACEMENT) {
+        None => Ok(Vec::new()),
+        Some(v) if v.len() % 3 == 0 => Ok(to_vec3s(v)),
+        Some(v) => Err(ResumeError::Content {
+            path: path.to_string(),
+            message: format!(
+                "`{MESH_DISPLACEMENT}` holds {} values, not a multiple of 3",
+                v.len()
+            ),
+        }),
+    }
+}
+
+/// Fails unless the node displacements of a resumed `state` (if any) cover the
+/// `nodes` fluid nodes of this case.
+pub fn check_mesh_displacement(
+    state: &FsiState,
+    path: &Path,
+    nodes: usize,
+) -> Result<(), ResumeError> {
+    let n = state.mesh_displacement.len();
+    if n == 0 || n == nodes {
+        return Ok(());
+    }
+    Err(ResumeError::Content {
+        path: path.display().to_string(),
+        message: format!(
+            "`{MESH_DISPLACEMENT}` holds {n} node displacements, this case's fluid mesh has {nodes} nodes"
+        ),
+    })
+}
+
 /// Reads a coupled-run checkpoint for a case with fingerprint `case`, `cells` fluid
 /// cells and `wall_nodes` fluid wall nodes; refuses a checkpoint of another case.
+/// The mesh displacement's size is checked by [`check_mesh_displacement`].
 pub fn from_checkpoint(
     path: &Path,
     case: &Value,
@@ -224,6 +272,7 @@ pub fn from_checkpoint(
         converged: meta_value(&c, &shown, "converged")?,
         flow: flow_state(&c, &shown, cells)?,
         wall_displacement: to_vec3s(d),
+        mesh_displacement: mesh_displacement(&c, &shown)?,
         relaxation: meta_value(&c, &shown, "relaxation")?,
         history: meta_value(&c, &shown, "history")?,
     })
