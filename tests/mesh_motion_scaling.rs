@@ -20,7 +20,9 @@ const ROD: Frustum = Frustum {
 };
 
 /// Cold and warm iterations of one preset: a 0.5 mm parabolic bend, then the next
-/// coupling iteration's 10 % larger one warm-started from the first.
+/// coupling iteration's 10 % larger one warm-started from the first (a change of
+/// amplitude only, which the scaled guess absorbs); also printed: a warm start
+/// when the shape changes too (plus 5 % of an asymmetric mode ξ²(1 − ξ)).
 fn iterations(preset: MeshPreset) -> (MotionStats, MotionStats) {
     let mesh = rod_fluid_mesh(&ROD, &preset.params()).unwrap();
     let motion = MeshMotion::new(
@@ -30,23 +32,26 @@ fn iterations(preset: MeshPreset) -> (MotionStats, MotionStats) {
             .motion_settings(1.5),
     )
     .unwrap();
-    let bend = |scale: f64| -> Vec<Vec3> {
+    let shape = |scale: f64, asymmetric: f64| -> Vec<Vec3> {
         motion
             .wall_nodes()
             .iter()
             .map(|&v| {
                 let xi = (mesh.nodes[v].x / ROD.length).clamp(0.0, 1.0);
-                Vec3::new(0.0, 0.0, scale * 2e-3 * xi * (1.0 - xi))
+                let w = xi * (1.0 - xi) * (scale + asymmetric * xi);
+                Vec3::new(0.0, 0.0, 2e-3 * w)
             })
             .collect()
     };
+    let bend = |scale: f64| shape(scale, 0.0);
     let (d, cold) = motion.solve_from(&bend(1.0), None).unwrap();
     let (_, warm) = motion.solve_from(&bend(1.1), Some(&d)).unwrap();
+    let (_, reshaped) = motion.solve_from(&shape(1.1, 0.05), Some(&d)).unwrap();
     let s = motion.setup();
     println!(
         "{}: {} cells, unknowns {:?}, levels {:?}, complexity {:.2?}, {:.0} MB; set-up {:.2} s \
          (diffusivity {:.2}, assembly {:.2}, multigrid {:.2}); cold {:?} in {:.2} s, warm {:?} in \
-         {:.2} s; peak RSS {:.0} MB",
+         {:.2} s, warm with a new shape {:?} in {:.2} s; peak RSS {:.0} MB",
         preset.name(),
         mesh.n_cells(),
         s.unknowns,
@@ -61,8 +66,11 @@ fn iterations(preset: MeshPreset) -> (MotionStats, MotionStats) {
         cold.time_s,
         warm.iterations,
         warm.time_s,
+        reshaped.iterations,
+        reshaped.time_s,
         aerorod::resources::peak_memory_bytes().unwrap_or(0) as f64 / 1e6
     );
+    assert!(max_iterations(&reshaped) <= max_iterations(&cold));
     (cold, warm)
 }
 
