@@ -1,11 +1,13 @@
 //! Jacobian-free Newton–Krylov step (or defect correction when the Jacobian is
-//! taken of the first-order residual): flexible GMRES (Saad, SIAM J. Sci. Comput. 14
-//! (1993) 461–469) on (V/Δt + ∂R/∂U) ΔU = −R, with the Jacobian–vector product by a
+//! taken of the first-order residual): right-preconditioned GMRES (Saad, *Iterative
+//! Methods for Sparse Linear Systems*, 2nd ed., SIAM 2003, Algorithm 9.5) on (V/Δt + ∂R/∂U) ΔU = −R, with the Jacobian–vector product by a
 //! one-sided difference of the residual, J z ≈ [R(U + εz) − R(U)]/ε (Knoll & Keyes,
 //! J. Comput. Phys. 193 (2004) 357–397), right-preconditioned by the caller's M⁻¹:
 //! one LU-SGS sweep of the first-order Rusanov Jacobian ([`super::lusgs`]) for the
 //! `gmres` scheme, the block ILU(0) of the assembled first-order Jacobian
-//! ([`super::ilu`]) for `newton`.
+//! ([`super::ilu`]) for `newton`. Both are fixed linear operators during a solve, so
+//! only the Arnoldi basis V is stored and ΔU = M⁻¹ V y is formed once at the end
+//! (flexible GMRES would also store the m preconditioned vectors).
 //!
 //! Inner products are weighted per cell by 1/D_i² and per component by 1/s_k² (free-
 //! stream conservative scales), so that all equations and cells count alike.
@@ -20,8 +22,10 @@ use crate::mesh::FluidMesh;
 /// Krylov vectors and scratch, allocated once per solve.
 #[derive(Debug, Clone)]
 pub struct Krylov {
+    /// The Arnoldi basis (m + 1 vectors).
     v: Vec<Vec<Cons>>,
-    z: Vec<Vec<Cons>>,
+    /// z = M⁻¹ v_j of the current Arnoldi step, then V y.
+    z: Vec<Cons>,
     w: Vec<Cons>,
     perturbed: Vec<Cons>,
     base: Vec<Cons>,
@@ -50,7 +54,7 @@ impl Krylov {
         let nc = mesh.n_cells();
         Self {
             v: vec![vec![[0.0; 5]; nc]; dim + 1],
-            z: vec![vec![[0.0; 5]; nc]; dim],
+            z: vec![[0.0; 5]; nc],
             w: vec![[0.0; 5]; nc],
             perturbed: vec![[0.0; 5]; nc],
             base: vec![[0.0; 5]; nc],
@@ -68,7 +72,7 @@ impl Krylov {
         du: &mut [Cons],
         precond: &mut dyn FnMut(&[Cons], &mut [Cons]),
     ) -> f64 {
-        let dim = self.z.len();
+        let dim = self.v.len() - 1;
         let wdot = |a: &[Cons], b: &[Cons]| -> f64 {
             super::reduction::sum(a.len(), |i| {
                 let w = 1.0 / (s.diag[i] * s.diag[i]);
@@ -101,8 +105,8 @@ impl Krylov {
         let mut rel = 1.0;
         for j in 0..dim {
             // z_j = M⁻¹ v_j, w = A z_j.
-            precond(&self.v[j], &mut self.z[j]);
-            self.apply(s, j);
+            precond(&self.v[j], &mut self.z);
+            self.apply(s);
             #[allow(clippy::needless_range_loop)]
             for i in 0..=j {
                 let hij = wdot(&self.w, &self.v[i]);
@@ -153,25 +157,26 @@ impl Krylov {
             }
             y[i] = if h[i][i] != 0.0 { t / h[i][i] } else { 0.0 };
         }
-        let z = &self.z;
-        du.par_iter_mut().enumerate().for_each(|(c, d)| {
+        let v = &self.v;
+        self.z.par_iter_mut().enumerate().for_each(|(c, t)| {
             let mut acc = [0.0; 5];
             for (j, yj) in y.iter().enumerate() {
                 for k in 0..5 {
-                    acc[k] += yj * z[j][c][k];
+                    acc[k] += yj * v[j][c][k];
                 }
             }
-            *d = acc;
+            *t = acc;
         });
+        precond(&self.z, du);
         if du.iter().any(|x| x.iter().any(|v| !v.is_finite())) {
             return f64::NAN;
         }
         rel
     }
 
-    /// w = (V/Δt) z_j + [R(U + ε z_j) − R(U)]/ε.
-    fn apply(&mut self, s: &NewtonSystem, j: usize) {
-        let z = &self.z[j];
+    /// w = (V/Δt) z + [R(U + ε z) − R(U)]/ε.
+    fn apply(&mut self, s: &NewtonSystem) {
+        let z = &self.z;
         let zmax = z
             .par_iter()
             .map(|x| {
