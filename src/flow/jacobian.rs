@@ -118,6 +118,31 @@ impl BlockMatrix {
         self.gather(mesh, d, time_diag);
     }
 
+    /// Adds the thin-layer diffusion approximation of the viscous flux Jacobian,
+    /// F_v,f ≈ −κ_f D (U_j − U_i) out of cell i with D = diag(0, 1, 1, 1, 1) (momentum
+    /// and energy diffuse, mass does not) and κ_f = (μ + μ_t)|S| / (ρ |d·n|) per face
+    /// (at a no-slip wall U_j = 0 in momentum), then regathers the rows.
+    pub fn add_viscous_diffusion(
+        &mut self,
+        mesh: &FluidMesh,
+        d: &Discretization,
+        kappa: &[f64],
+        time_diag: &[f64],
+    ) {
+        let diffusion = Block::from_diagonal(&Vec5::new(0.0, 1.0, 1.0, 1.0, 1.0));
+        self.face_jac
+            .par_iter_mut()
+            .zip(kappa.par_iter())
+            .enumerate()
+            .for_each(|(f, (jac, &k))| {
+                jac[0] += diffusion * k;
+                if f < d.n_internal {
+                    jac[1] -= diffusion * k;
+                }
+            });
+        self.gather(mesh, d, time_diag);
+    }
+
     /// Row i: diag = V/Δt + Σ_f ±∂F̂_f/∂U_i, off-diagonal (i, j) = ±∂F̂_f/∂U_j.
     fn gather(&mut self, mesh: &FluidMesh, d: &Discretization, time_diag: &[f64]) {
         let (row_start, face_jac, face_slot) = (&self.row_start, &self.face_jac, &self.face_slot);

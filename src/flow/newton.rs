@@ -3,7 +3,8 @@
 //! (V/Δt + ∂R/∂U) ΔU = −R, with the Jacobian of the full (second-order, viscous)
 //! residual applied matrix-free ([`super::gmres`], FGMRES) and right-preconditioned
 //! by the block ILU(0) ([`super::ilu`]) of the assembled first-order Jacobian of the
-//! same flux and boundary conditions ([`super::jacobian`]). With the switched-
+//! same flux and boundary conditions ([`super::jacobian`]), plus, for the viscous
+//! models, a thin-layer diffusion approximation of the viscous flux Jacobian. With the switched-
 //! evolution-relaxation CFL of [`super::control::Cfl`] growing to 10⁴…10⁶ the step
 //! tends to Newton's, and the iteration converges to machine precision.
 
@@ -13,6 +14,7 @@ use super::ilu::BlockIlu;
 use super::jacobian::BlockMatrix;
 use super::residual::Workspace;
 use super::stepper::{apply_update, local_diagonal, StepContext, Stepper};
+use super::viscous::diffusion_coefficients;
 use crate::mesh::FluidMesh;
 
 /// Assembled Jacobian (factorised in place), its pivots and the Krylov space,
@@ -23,6 +25,8 @@ pub struct NewtonStepper {
     time_diag: Vec<f64>,
     weight: Vec<f64>,
     du: Vec<Cons>,
+    /// Per-face viscous diffusion coefficients (viscous models only).
+    kappa: Vec<f64>,
     krylov: Krylov,
 }
 
@@ -36,6 +40,7 @@ impl NewtonStepper {
             time_diag: vec![0.0; nc],
             weight: vec![0.0; nc],
             du: vec![[0.0; 5]; nc],
+            kappa: vec![0.0; mesh.n_faces()],
             krylov: Krylov::new(mesh, krylov_dim),
         }
     }
@@ -58,6 +63,11 @@ impl Stepper for NewtonStepper {
             u,
             &self.time_diag,
         );
+        if o.viscous.is_some() {
+            diffusion_coefficients(cx.mesh, cx.disc, &ws.prim, &ws.viscous, &mut self.kappa);
+            self.jac
+                .add_viscous_diffusion(cx.mesh, cx.disc, &self.kappa, &self.time_diag);
+        }
         if !self.ilu.factor(&mut self.jac) {
             // A singular pivot: no step this time (the CFL controller cuts back).
             return Some(0);

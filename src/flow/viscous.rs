@@ -202,6 +202,40 @@ impl ViscousWorkspace {
     }
 }
 
+/// The diffusion coefficient κ_f = (μ + μ_t)|S| / (ρ |d·n|) of every face for the
+/// approximate viscous Jacobian ([`super::jacobian::BlockMatrix::add_viscous_diffusion`]):
+/// cell averages and the centroid distance inside, the owner and the wall distance
+/// at no-slip walls, zero on the other boundaries. Uses `vw`'s viscosities of the
+/// last residual evaluation.
+pub fn diffusion_coefficients(
+    mesh: &FluidMesh,
+    d: &Discretization,
+    prim: &[Prim],
+    vw: &ViscousWorkspace,
+    kappa: &mut [f64],
+) {
+    let (mu, mu_t) = (&vw.mu, &vw.mu_t);
+    kappa.par_iter_mut().enumerate().for_each(|(f, k)| {
+        let o = mesh.owner[f];
+        let n = &d.normal[f];
+        let (visc, rho, dn) = if f < d.n_internal {
+            let r = mesh.neighbour[f];
+            let dx = mesh.cell_centroid[r] - mesh.cell_centroid[o];
+            (
+                0.5 * (mu[o] + mu[r] + mu_t[o] + mu_t[r]),
+                0.5 * (prim[o].rho + prim[r].rho),
+                dx.dot(n),
+            )
+        } else if d.bc[f - d.n_internal] == BoundaryKind::NoSlipWall {
+            let dn = (mesh.face_centroid[f] - mesh.cell_centroid[o]).dot(n);
+            (mu[o] + mu_t[o], prim[o].rho, dn)
+        } else {
+            (0.0, 1.0, 1.0)
+        };
+        *k = visc * d.area[f] / (rho * dn.abs().max(1e-300));
+    });
+}
+
 /// Subtracts F_v·n |S| from every face flux and adds λ_v |S| to the face spectral
 /// radii. `grad` are the cell least-squares gradients of (ρ, u, v, w, p), `ghost`
 /// the boundary ghosts, `nu_tilde` the SA variable per cell (empty: laminar).
