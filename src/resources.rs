@@ -8,7 +8,9 @@
 //!   171 MB at 30 k cells and 823 MB at 239 k cells → ≈ 3.1 kB per cell;
 //! * solid (`aerorod solid`: assembly, nested-dissection Cholesky, Lanczos):
 //!   1.72 GB at 132 k DOFs and 8.05 GB at 436 k DOFs → 1.72 GB · (n / 132 k)^1.30
-//!   (the factor fills super-linearly).
+//!   (the factor fills super-linearly);
+//! * solid with `[solid] solver = "iterative"` (CSR stiffness, elasticity AMG,
+//!   LOBPCG block): O(nnz) = O(n), [`SOLID_ITERATIVE_BYTES_PER_DOF`] per DOF.
 //!
 //! The flow solver's share per cell is not calibrated here yet: [`estimate_run`]
 //! takes it as an argument.
@@ -53,6 +55,17 @@ pub fn available_memory_bytes() -> Option<u64> {
 pub const MOTION_BYTES_PER_CELL: f64 = 3.1e3;
 /// Solid peak at the reference size, bytes, and the growth exponent.
 const SOLID_REFERENCE: (f64, f64, f64) = (132_435.0, 1.72e9, 1.30);
+
+/// Solid peak with the iterative solver, bytes per DOF: 6.24 GB measured on the
+/// fine rod preset (436 k DOFs, static solve; ≈ 100 stiffness entries a DOF held
+/// as pattern, K, M and K_c values, the CSR copy and the AMG hierarchy of operator
+/// complexity 3.3), the Lanczos basis adding ≈ 30 vectors.
+pub const SOLID_ITERATIVE_BYTES_PER_DOF: f64 = 14.8e3;
+
+/// Peak memory of the solid model with the iterative solver (see the module doc).
+pub fn estimate_solid_iterative_bytes(dofs: usize) -> f64 {
+    SOLID_ITERATIVE_BYTES_PER_DOF * dofs as f64
+}
 
 /// Estimated peak memory of the parts of a coupled run, bytes.
 #[derive(Debug, Clone, Copy, PartialEq)]

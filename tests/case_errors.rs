@@ -146,6 +146,12 @@ fn malformed_cases_fail_with_one_message_naming_the_key() {
             &["beam.supports", "free-freee"],
         ),
         (
+            "bad_solid_solver",
+            "mesh = \"coarse\"           #",
+            "solver = \"cholesky\"\nmesh = \"coarse\" #",
+            &["solid.solver", "cholesky"],
+        ),
+        (
             "neg_segments",
             "segments = 200",
             "segments = -5",

@@ -5,6 +5,9 @@
 //! support = "inertia-relief"  # or "clamped-clamped", "free-clamped", "clamped-free"
 //! modes = 6                   # elastic modes computed (0: none)
 //! mesh = "coarse"             # built-in mesh preset: "coarse", "medium", "fine"
+//! solver = "direct"           # "direct" (sparse Cholesky, default), "iterative"
+//!                             #   (AMG-preconditioned CG, also in the Lanczos modes)
+//!                             #   or "auto" (iterative if direct would not fit in memory)
 //! # n_core = 4                # explicit counts override the preset: quads per core side
 //! # n_radial = 1              #   (circumference 4 n_core), O-ring layers,
 //! # n_axial = 20              #   element layers along x
@@ -15,7 +18,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::mesh::RodSolidResolution;
-use crate::solid::{Isotropic, SolidSupport};
+use crate::solid::{Isotropic, SolidSupport, SolverKind};
 
 use super::MaterialSpec;
 
@@ -32,6 +35,10 @@ pub struct SolidSpec {
     /// Built-in mesh preset: `coarse`, `medium` or `fine`.
     #[serde(default = "default_mesh")]
     pub mesh: String,
+    /// Solver of the stiffness system and the modes: `direct` (default),
+    /// `iterative` or `auto` (see src/solid/solver.rs and docs/scaling.md).
+    #[serde(default)]
+    pub solver: SolverKind,
     /// Quads along one side of the square core (overrides the preset).
     pub n_core: Option<usize>,
     /// O-ring layers between core and wall (overrides the preset).
@@ -62,6 +69,7 @@ impl Default for SolidSpec {
             support: SolidSupport::default(),
             modes: default_modes(),
             mesh: default_mesh(),
+            solver: SolverKind::default(),
             n_core: None,
             n_radial: None,
             n_axial: None,

@@ -14,6 +14,7 @@ use aerorod::io::csv::CsvTable;
 use aerorod::io::vtu::{write_vtu, Field, VtuGrid};
 use aerorod::problem::structure::{analyse, SolidAnalysis};
 use aerorod::problem::{SolidSource, StructureSetup};
+use aerorod::solid::StiffnessSolver;
 
 use aerorod::{to_vec3s, Vec3};
 
@@ -35,14 +36,12 @@ pub fn run(args: &CaseArgs) -> Result<()> {
         Ok(SolidSource::new(&case)?)
     })?;
     let mesh = &solid.mesh;
-    let (setup, _) = step("assembling K and M, factorizing (sparse Cholesky)", || {
-        Ok(StructureSetup::new(&case, mesh)?)
-    })?;
+    let (setup, _) = step(
+        &format!("assembling K and M, {} solver set-up", spec.solver),
+        || Ok(StructureSetup::new(&case, mesh)?),
+    )?;
     let (a, _) = step(
-        &format!(
-            "static solve and modal analysis ({} modes, Lanczos)",
-            spec.modes
-        ),
+        &format!("static solve and modal analysis ({} modes)", spec.modes),
         || Ok(analyse(&case, &setup)?),
     )?;
     let SolidAnalysis {
@@ -120,6 +119,7 @@ pub fn run(args: &CaseArgs) -> Result<()> {
             "exact_volume_m3": rod.volume(),
         },
         "mass_kg": model.total_mass(),
+        "solver": solver_summary(&setup, &a),
         "timing_s": {
             "mesh": t_mesh,
             "assembly": t_asm,
@@ -189,6 +189,7 @@ pub fn run(args: &CaseArgs) -> Result<()> {
     for (k, f) in modal.frequencies_hz.iter().enumerate() {
         writeln!(t, "  mode {:2}   {:10.2} Hz", k + 1, f)?;
     }
+    writeln!(t, "  solver    {}", solver_line(&setup, &a))?;
     writeln!(
         t,
         "  time      mesh {:.2} s, assembly {:.2} s, factorization {:.2} s, solve {:.2} s, modal {:.2} s",
@@ -198,4 +199,50 @@ pub fn run(args: &CaseArgs) -> Result<()> {
     writeln!(t, "  wrote     {}", shown(&out.join("solid.json")))?;
     emit(&t)?;
     Ok(())
+}
+
+/// The solver's JSON record: kind, and for the iterative one the CG iterations of
+/// the static solve and of the modal analysis's solves, and the AMG level sizes.
+fn solver_summary(setup: &StructureSetup, a: &SolidAnalysis) -> serde_json::Value {
+    match &setup.solver {
+        StiffnessSolver::Direct(f) => json!({
+            "kind": "direct",
+            "factor_entries": f.nnz(),
+            "lanczos_basis": a.modal.basis,
+        }),
+        StiffnessSolver::Iterative(s) => {
+            let (st, first) = (s.stats(), a.static_iterations.unwrap_or(0));
+            json!({
+                "kind": "iterative",
+                "static_cg_iterations": first,
+                "modal_cg_solves": st.solves.saturating_sub(1),
+                "modal_cg_iterations": st.iterations.saturating_sub(first),
+                "amg_levels": st.amg.sizes,
+                "amg_operator_complexity": st.amg.operator_complexity,
+                "lanczos_basis": a.modal.basis,
+            })
+        }
+    }
+}
+
+/// One line on the solver for the text summary.
+fn solver_line(setup: &StructureSetup, a: &SolidAnalysis) -> String {
+    let basis = a.modal.basis;
+    match &setup.solver {
+        StiffnessSolver::Direct(f) => format!(
+            "direct (Cholesky, {:.1} M factor entries; Lanczos basis {basis})",
+            f.nnz() as f64 / 1e6
+        ),
+        StiffnessSolver::Iterative(s) => {
+            let (st, first) = (s.stats(), a.static_iterations.unwrap_or(0));
+            format!(
+                "iterative (AMG {} levels, complexity {:.2}; CG {first} iterations static, \
+                 {} in {} modal solves; Lanczos basis {basis})",
+                st.amg.sizes.len(),
+                st.amg.operator_complexity,
+                st.iterations.saturating_sub(first),
+                st.solves.saturating_sub(1),
+            )
+        }
+    }
 }

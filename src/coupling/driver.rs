@@ -21,7 +21,7 @@ use super::relaxation::{Aitken, Constant, Relaxation};
 use crate::flow::forces::{mirror_image, with_mirror_images};
 use crate::flow::{self, FlowError, FlowResult, FlowSettings, FlowState, Progress};
 use crate::mesh::{FluidMesh, MeshError, SolidMesh};
-use crate::solid::assembly::Factor;
+use crate::solid::KcSolver;
 use crate::solid::{Constraint, SolidError, SolidModel, StaticSolution};
 use crate::{flatten_vec3, to_vec3s, Vec3};
 
@@ -126,12 +126,12 @@ pub struct FsiState {
     pub converged: bool,
 }
 
-/// The structure: model, support and factorised stiffness.
+/// The structure: model, support and the solver of the constrained stiffness.
 pub struct Structure<'a> {
     pub model: &'a SolidModel<'a>,
     pub constraint: &'a Constraint,
     pub stiffness: &'a [f64],
-    pub factor: &'a Factor,
+    pub solver: &'a dyn KcSolver,
     /// (w_max, x at w_max) of a displacement field.
     pub max_deflection: &'a (dyn Fn(&[f64]) -> (f64, f64) + Sync),
 }
@@ -345,7 +345,7 @@ pub fn run(
             .solve_static(
                 structure.constraint,
                 structure.stiffness,
-                structure.factor,
+                structure.solver,
                 &flatten_vec3(&nodal),
             )
             .map_err(|source| FsiError::Solid {

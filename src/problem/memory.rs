@@ -8,8 +8,10 @@ use crate::case::{Case, MeshPreset};
 use crate::flow::TimeScheme;
 use crate::mesh::rod_solid::RodSolidResolution;
 use crate::resources::{
-    available_memory_bytes, estimate_motion_bytes, estimate_solid_bytes, MemoryEstimate,
+    available_memory_bytes, estimate_motion_bytes, estimate_solid_bytes,
+    estimate_solid_iterative_bytes, MemoryEstimate,
 };
+use crate::solid::SolverKind;
 
 /// Flow solver state and work arrays per cell, bytes: Newton keeps the assembled
 /// first-order block Jacobian, its ILU factor and 30 Krylov vectors (≈ 10 kB per
@@ -52,13 +54,17 @@ pub fn estimate(case: &Case, parts: Parts) -> MemoryEstimate {
         _ => 0,
     };
     let on = |b: bool, v: f64| if b { v } else { 0.0 };
+    let solid = match s.solid.solver.resolve(dofs) {
+        SolverKind::Iterative => estimate_solid_iterative_bytes(dofs),
+        _ => estimate_solid_bytes(dofs),
+    };
     MemoryEstimate {
         flow: on(
             parts.flow,
             flow_bytes_per_cell(s.flow.time_scheme) * cells as f64,
         ),
         mesh_motion: on(parts.motion, estimate_motion_bytes(cells)),
-        solid: on(parts.solid && dofs > 0, estimate_solid_bytes(dofs)),
+        solid: on(parts.solid && dofs > 0, solid),
     }
 }
 
@@ -119,5 +125,13 @@ mod tests {
             let e = solid_dofs(&r) as f64;
             assert!((e / dofs - 1.0).abs() < 0.1, "{name}: {e} vs {dofs}");
         }
+    }
+
+    #[test]
+    fn iterative_solid_estimate_grows_linearly_and_stays_below_direct_on_fine() {
+        let fine = solid_dofs(&RodSolidResolution::preset("fine").unwrap());
+        let it = estimate_solid_iterative_bytes(fine);
+        assert!((estimate_solid_iterative_bytes(2 * fine) / it - 2.0).abs() < 1e-12);
+        assert!(it < estimate_solid_bytes(fine));
     }
 }

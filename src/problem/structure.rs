@@ -8,10 +8,9 @@ use super::ProblemError;
 use crate::case::Case;
 use crate::coupling::driver::Structure;
 use crate::mesh::SolidMesh;
-use crate::solid::assembly::Factor;
 use crate::solid::modal::ModalSolution;
 use crate::solid::results::{self, NodalFields, Station, VonMisesPeak};
-use crate::solid::{loads, Constraint, SolidModel, SolidSupport, StaticSolution};
+use crate::solid::{loads, Constraint, SolidModel, SolidSupport, StaticSolution, StiffnessSolver};
 use crate::validity::{self, StressSummary, Structural, Warning};
 
 /// The case's solid mesh and where it came from.
@@ -67,7 +66,9 @@ pub struct StructureSetup<'m> {
     pub constraint: Constraint,
     /// Constrained stiffness values (pattern order).
     pub stiffness: Vec<f64>,
-    pub factor: Factor,
+    /// The Cholesky factor or the AMG hierarchy of the constrained stiffness
+    /// (`[solid] solver`).
+    pub solver: StiffnessSolver,
     pub timing: StructureTiming,
     bins: usize,
 }
@@ -83,14 +84,13 @@ impl<'m> StructureSetup<'m> {
         let support = case.spec.solid.support;
         let constraint = Constraint::for_support(mesh, support)?;
         let stiffness = model.constrained_stiffness(&constraint)?;
-        model.prepare_symbolic()?;
-        let factor = model.factor(&stiffness)?;
+        let solver = StiffnessSolver::new(&model, &stiffness, &constraint, case.spec.solid.solver)?;
         Ok(Self {
             model,
             support,
             constraint,
             stiffness,
-            factor,
+            solver,
             timing: StructureTiming {
                 assembly,
                 factorization: t.elapsed().as_secs_f64(),
@@ -123,14 +123,15 @@ impl<'m> StructureSetup<'m> {
     pub fn solve(&self, f: &[f64]) -> Result<StaticSolution, ProblemError> {
         Ok(self
             .model
-            .solve_static(&self.constraint, &self.stiffness, &self.factor, f)?)
+            .solve_static(&self.constraint, &self.stiffness, &self.solver, f)?)
     }
 
-    /// The lowest `modes` elastic modes.
+    /// The lowest `modes` elastic modes (shift-invert Lanczos on the Cholesky
+    /// factor or on the AMG-preconditioned CG).
     pub fn modes(&self, modes: usize) -> Result<ModalSolution, ProblemError> {
         Ok(self
             .model
-            .modes(&self.constraint, &self.stiffness, &self.factor, modes)?)
+            .modes(&self.constraint, &self.stiffness, &self.solver, modes)?)
     }
 
     /// Nodal stresses of `u`, their von Mises peak and the stress summary
@@ -168,7 +169,7 @@ impl<'m> StructureSetup<'m> {
             model: &self.model,
             constraint: &self.constraint,
             stiffness: &self.stiffness,
-            factor: &self.factor,
+            solver: &self.solver,
             max_deflection,
         }
     }
@@ -199,6 +200,8 @@ pub struct SolidAnalysis {
     /// Wall times of the static solve and the modal analysis, s.
     pub solve_time: f64,
     pub modal_time: f64,
+    /// CG iterations of the static solve (iterative solver only).
+    pub static_iterations: Option<usize>,
 }
 
 /// The `[load]` pressure (modified Newtonian, scaled to the `[load]` total) plus
@@ -227,6 +230,10 @@ pub fn analyse(case: &Case, setup: &StructureSetup) -> Result<SolidAnalysis, Pro
     let (f, load_total, newtonian_p0) = quasi_steady_load(case, setup)?;
     let solution = setup.solve(&f)?;
     let solve_time = t.elapsed().as_secs_f64();
+    let static_iterations = match &setup.solver {
+        StiffnessSolver::Iterative(s) => Some(s.stats().last_iterations),
+        StiffnessSolver::Direct(_) => None,
+    };
     let t = Instant::now();
     let modal = setup.modes(case.spec.solid.modes)?;
     let modal_time = t.elapsed().as_secs_f64();
@@ -247,5 +254,6 @@ pub fn analyse(case: &Case, setup: &StructureSetup) -> Result<SolidAnalysis, Pro
         warnings,
         solve_time,
         modal_time,
+        static_iterations,
     })
 }

@@ -11,10 +11,12 @@ pub mod material;
 pub mod modal;
 pub mod ordering;
 pub mod results;
+pub mod solver;
 pub mod supports;
 
 pub use assembly::SolidModel;
 pub use material::Isotropic;
+pub use solver::{IterativeSolver, KcSolver, SolverKind, StiffnessSolver};
 pub use supports::{Constraint, SolidSupport, StaticSolution, Support321};
 
 use crate::mesh::solid::SolidMeshError;

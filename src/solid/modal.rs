@@ -13,19 +13,26 @@
 //! the M-orthogonal projector P = I − R (RᵀMR)⁻¹ RᵀM and K_s the 3-2-1-supported
 //! stiffness (this is exactly the inertia-relief solve), so Lanczos sees the
 //! elastic spectrum only and the rigid modes are reported apart.
+//!
+//! With `[solid] solver = "iterative"` every application of K_s⁻¹ (or K_c⁻¹) is an
+//! AMG-preconditioned CG solve to ‖r‖ ≤ 10⁻¹⁰ ‖b‖ (src/solid/solver.rs): the
+//! Krylov relation then holds to that accuracy, and the Ritz values agree with the
+//! direct solve's to ≈ 10⁻⁹ (docs/scaling.md: LOBPCG preconditioned by one V-cycle
+//! was tried and needed several times more V-cycles).
 
 use nalgebra::{DMatrix, Matrix6, SymmetricEigen};
 use rayon::prelude::*;
 
-use super::assembly::{Factor, SolidModel};
+use super::assembly::SolidModel;
+use super::solver::KcSolver;
 use super::supports::{dot, Constraint};
 use super::SolidError;
 
 /// A self-adjoint (in the M-inner product) operator for Lanczos.
 pub trait ModalOperator: Sync {
     fn dim(&self) -> usize;
-    /// y = Op x.
-    fn apply(&self, x: &[f64], y: &mut [f64]);
+    /// y = Op x (fails when an inner iterative solve does not converge).
+    fn apply(&self, x: &[f64], y: &mut [f64]) -> Result<(), SolidError>;
     /// y = M x.
     fn mass(&self, x: &[f64], y: &mut [f64]);
 }
@@ -142,7 +149,7 @@ pub fn shift_invert_lanczos(
     let (mut v, mut mv) = (Vec::new(), Vec::new());
     let mut y = vec![0.0; n];
     for _ in 0..opts.block.max(1) {
-        op.apply(&random_vector(n, &mut state), &mut y);
+        op.apply(&random_vector(n, &mut state), &mut y)?;
         extend(op, &mut v, &mut mv, y.clone());
     }
     // h[k] = coefficients of Op v_k in the basis (column k of T, plus the new rows).
@@ -153,13 +160,13 @@ pub fn shift_invert_lanczos(
             // invariant subspace: continue with a fresh random direction
             let before = v.len();
             let w = random_vector(n, &mut state);
-            op.apply(&w, &mut y);
+            op.apply(&w, &mut y)?;
             extend(op, &mut v, &mut mv, y.clone());
             if v.len() == before {
                 break;
             }
         }
-        op.apply(&v[k], &mut y);
+        op.apply(&v[k], &mut y)?;
         let len_before = v.len();
         let (mut coef, beta) = extend(op, &mut v, &mut mv, y.clone());
         if v.len() > len_before {
@@ -231,26 +238,24 @@ fn ritz(v: &[Vec<f64>], pairs: &[(f64, Vec<f64>)], sigma: f64, basis: usize) -> 
 struct ClampedOp<'a> {
     model: &'a SolidModel<'a>,
     mc: Vec<f64>,
-    factor: &'a Factor,
+    solver: &'a dyn KcSolver,
 }
 
 impl ModalOperator for ClampedOp<'_> {
     fn dim(&self) -> usize {
         self.model.dofs()
     }
-    fn apply(&self, x: &[f64], y: &mut [f64]) {
+    fn apply(&self, x: &[f64], y: &mut [f64]) -> Result<(), SolidError> {
         self.model.matvec(&self.mc, x, y);
-        self.factor.solve_in_place(y);
+        self.solver.solve(y)
     }
     fn mass(&self, x: &[f64], y: &mut [f64]) {
         self.model.matvec(&self.mc, x, y);
     }
 }
 
-/// Op = P K_s⁻¹ Pᵀ M for the free–free body (rigid modes deflated).
-struct FreeOp<'a> {
-    model: &'a SolidModel<'a>,
-    factor: &'a Factor,
+/// The rigid-body modes R of a free body, M R, (RᵀMR)⁻¹ and the 3-2-1 support DOFs.
+struct Deflation {
     r: [Vec<f64>; 6],
     mr: [Vec<f64>; 6],
     rmr_inv: Matrix6<f64>,
@@ -258,7 +263,20 @@ struct FreeOp<'a> {
     support: Vec<usize>,
 }
 
-impl FreeOp<'_> {
+impl Deflation {
+    fn new(model: &SolidModel<'_>, c: &Constraint) -> Result<Self, SolidError> {
+        let (r, mr, rmr) = model.rigid_body();
+        let rmr_inv = rmr
+            .try_inverse()
+            .ok_or_else(|| SolidError::NotPositiveDefinite("rigid-body mass RᵀMR".into()))?;
+        Ok(Self {
+            r,
+            mr,
+            rmr_inv,
+            support: c.dofs().to_vec(),
+        })
+    }
+
     /// z ← z − A C Bᵀ z with (A, B) = (M R, R) for Pᵀ or (R, M R) for P.
     fn project(&self, z: &mut [f64], a: &[Vec<f64>; 6], b: &[Vec<f64>; 6]) {
         let bz = nalgebra::Vector6::from_fn(|k, _| dot(&b[k], z));
@@ -267,20 +285,37 @@ impl FreeOp<'_> {
             *zi -= (0..6).map(|k| c[k] * a[k][i]).sum::<f64>();
         });
     }
+
+    /// y ← P S Pᵀ y, S a solve (or its approximation) with the 3-2-1-supported K_s.
+    fn sandwich(
+        &self,
+        y: &mut [f64],
+        solve: impl FnOnce(&mut [f64]) -> Result<(), SolidError>,
+    ) -> Result<(), SolidError> {
+        self.project(y, &self.mr, &self.r);
+        for &d in &self.support {
+            y[d] = 0.0;
+        }
+        solve(y)?;
+        self.project(y, &self.r, &self.mr);
+        Ok(())
+    }
+}
+
+/// Op = P K_s⁻¹ Pᵀ M for the free–free body (rigid modes deflated).
+struct FreeOp<'a> {
+    model: &'a SolidModel<'a>,
+    solver: &'a dyn KcSolver,
+    deflation: Deflation,
 }
 
 impl ModalOperator for FreeOp<'_> {
     fn dim(&self) -> usize {
         self.model.dofs()
     }
-    fn apply(&self, x: &[f64], y: &mut [f64]) {
+    fn apply(&self, x: &[f64], y: &mut [f64]) -> Result<(), SolidError> {
         self.model.matvec(&self.model.m, x, y);
-        self.project(y, &self.mr, &self.r);
-        for &d in &self.support {
-            y[d] = 0.0;
-        }
-        self.factor.solve_in_place(y);
-        self.project(y, &self.r, &self.mr);
+        self.deflation.sandwich(y, |v| self.solver.solve(v))
     }
     fn mass(&self, x: &[f64], y: &mut [f64]) {
         self.model.matvec(&self.model.m, x, y);
@@ -303,51 +338,55 @@ pub struct ModalSolution {
 }
 
 impl SolidModel<'_> {
-    /// The lowest `modes` elastic modes under `c`, with `factor` the Cholesky of the
-    /// constrained stiffness `kc` (σ = 0: the static factorization is reused).
+    /// The lowest `modes` elastic modes under `c` by shift-invert Lanczos, with
+    /// `solver` solving the constrained stiffness `kc` (σ = 0: the static
+    /// factorization is reused; an iterative solver is run to its tolerance).
     pub fn modes(
         &self,
         c: &Constraint,
         kc: &[f64],
-        factor: &Factor,
+        solver: &dyn KcSolver,
         modes: usize,
     ) -> Result<ModalSolution, SolidError> {
         let opts = LanczosOptions::new(modes);
-        let (pairs, rigid, mass) = match c {
+        match c {
             Constraint::Fixed { .. } => {
                 let mc = self.constrained(&self.m, &c.mask(self.dofs()), false);
                 let op = ClampedOp {
                     model: self,
                     mc,
-                    factor,
+                    solver,
                 };
-                (shift_invert_lanczos(&op, 0.0, opts)?, 0, op.mc)
+                let pairs = shift_invert_lanczos(&op, 0.0, opts)?;
+                Ok(self.modal_solution(pairs, kc, &op.mc, 0))
             }
             Constraint::InertiaRelief(_) => {
-                let (r, mr, rmr) = self.rigid_body();
-                let rmr_inv = rmr.try_inverse().ok_or_else(|| {
-                    SolidError::NotPositiveDefinite("rigid-body mass RᵀMR".into())
-                })?;
-                let support = c.dofs().to_vec();
                 let op = FreeOp {
                     model: self,
-                    factor,
-                    r,
-                    mr,
-                    rmr_inv,
-                    support,
+                    solver,
+                    deflation: Deflation::new(self, c)?,
                 };
-                (shift_invert_lanczos(&op, 0.0, opts)?, 6, self.m.clone())
+                let pairs = shift_invert_lanczos(&op, 0.0, opts)?;
+                Ok(self.modal_solution(pairs, &self.k, &self.m, 6))
             }
-        };
+        }
+    }
+
+    /// Frequencies and relative residuals ‖K φ − ω² M φ‖ / ‖K φ‖ of eigenpairs of
+    /// (k, m) (the unsupported K for a free body, whose `rigid` modes were skipped).
+    fn modal_solution(
+        &self,
+        pairs: Eigenpairs,
+        k: &[f64],
+        m: &[f64],
+        rigid: usize,
+    ) -> ModalSolution {
         let n = self.dofs();
         let (mut kp, mut mp) = (vec![0.0; n], vec![0.0; n]);
         let mut residuals = Vec::new();
-        // the residual of the free body uses the unsupported K
-        let kres = if rigid > 0 { &self.k[..] } else { kc };
         for (w2, phi) in pairs.omega2.iter().zip(&pairs.vectors) {
-            self.matvec(kres, phi, &mut kp);
-            self.matvec(&mass, phi, &mut mp);
+            self.matvec(k, phi, &mut kp);
+            self.matvec(m, phi, &mut mp);
             let r: f64 = kp
                 .iter()
                 .zip(&mp)
@@ -356,7 +395,7 @@ impl SolidModel<'_> {
                 .sqrt();
             residuals.push(r / dot(&kp, &kp).sqrt().max(f64::MIN_POSITIVE));
         }
-        Ok(ModalSolution {
+        ModalSolution {
             frequencies_hz: pairs
                 .omega2
                 .iter()
@@ -366,6 +405,6 @@ impl SolidModel<'_> {
             rigid_modes: rigid,
             residuals,
             basis: pairs.basis,
-        })
+        }
     }
 }

@@ -13,7 +13,8 @@
 use nalgebra::{Matrix6, SymmetricEigen, Vector6};
 use serde::{Deserialize, Serialize};
 
-use super::assembly::{Factor, SolidModel};
+use super::assembly::SolidModel;
+use super::solver::KcSolver;
 use super::SolidError;
 use crate::mesh::SolidMesh;
 use crate::Vec3;
@@ -393,13 +394,14 @@ impl SolidModel<'_> {
         self.solve_static(c, &kc, &factor, f)
     }
 
-    /// Solves K u = f under `c`, with `factor` the Cholesky of
-    /// [`Self::constrained_stiffness`]`(c)` and `kc` those values.
+    /// Solves K u = f under `c`, with `solver` a solver (the Cholesky factor or the
+    /// AMG-preconditioned CG) of [`Self::constrained_stiffness`]`(c)` and `kc` those
+    /// values.
     pub fn solve_static(
         &self,
         c: &Constraint,
         kc: &[f64],
-        factor: &Factor,
+        solver: &dyn KcSolver,
         f: &[f64],
     ) -> Result<StaticSolution, SolidError> {
         let n = self.dofs();
@@ -449,7 +451,7 @@ impl SolidModel<'_> {
             b[d] = diag[d] * prescribed[d];
         }
         let mut u = b.clone();
-        factor.solve_in_place(&mut u);
+        solver.solve(&mut u)?;
         // Residual of the constrained system: a near-singular factor shows here.
         let mut ku = vec![0.0; n];
         self.matvec(kc, &u, &mut ku);

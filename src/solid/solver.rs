@@ -1,0 +1,276 @@
+//! Solvers of the constrained stiffness system K_c u = b (`[solid] solver`).
+//!
+//! * `direct`: the sparse Cholesky L Lᵀ of K_c with the nested-dissection ordering
+//!   ([`Factor`]); memory grows like the factor, O(n^{4/3}) entries on a 3-D mesh.
+//! * `iterative`: conjugate gradients preconditioned by one V-cycle of
+//!   smoothed-aggregation AMG for elasticity (src/linalg/amg.rs), coarsened on nodes
+//!   with the six rigid-body modes as near-null space (Vaněk, Brezina & Mandel,
+//!   Numer. Math. 88, 2001, doi:10.1007/PL00005446); memory O(nnz(K)).
+//!   Stops at ‖b − K_c u‖₂ ≤ 10⁻¹⁰ ‖b‖₂.
+//! * `auto`: `direct` unless its estimated peak memory (src/resources.rs) exceeds the
+//!   memory available, then `iterative`: measured on the fine rod preset (436 k
+//!   DOFs, docs/scaling.md) the iterative path needs less memory (6.2 GB against
+//!   8.0 GB, static only) but is slower (AMG set-up + CG 312 s against 305 s for
+//!   factorization + solve, and each Lanczos step of the modes is a CG solve).
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use serde::{Deserialize, Serialize};
+
+use super::assembly::{Factor, SolidModel};
+use super::supports::{rigid_modes, Constraint};
+use super::SolidError;
+use crate::linalg::{pcg, Amg, AmgOptions, AmgStats, CsrMatrix};
+use crate::resources::{available_memory_bytes, estimate_solid_bytes};
+use crate::Vec3;
+
+/// Solves K_c x = b in place (b in, x out) for one constrained stiffness K_c.
+pub trait KcSolver: Sync {
+    fn solve(&self, rhs: &mut [f64]) -> Result<(), SolidError>;
+}
+
+impl KcSolver for Factor {
+    fn solve(&self, rhs: &mut [f64]) -> Result<(), SolidError> {
+        self.solve_in_place(rhs);
+        Ok(())
+    }
+}
+
+/// `[solid] solver`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SolverKind {
+    /// Sparse Cholesky (the default).
+    #[default]
+    Direct,
+    /// AMG-preconditioned conjugate gradients (also inside Lanczos for the modes).
+    Iterative,
+    /// `direct`, or `iterative` when the direct one would not fit in memory.
+    Auto,
+}
+
+impl SolverKind {
+    /// The name used in case files and outputs.
+    pub fn name(self) -> &'static str {
+        match self {
+            SolverKind::Direct => "direct",
+            SolverKind::Iterative => "iterative",
+            SolverKind::Auto => "auto",
+        }
+    }
+
+    /// `direct` or `iterative` for a model of `dofs` DOFs on this machine.
+    pub fn resolve(self, dofs: usize) -> SolverKind {
+        self.resolve_within(dofs, available_memory_bytes())
+    }
+
+    /// `direct` or `iterative` for `dofs` DOFs and `available` bytes (unknown:
+    /// `direct`): `auto` is `iterative` when 1.1 × the direct estimate exceeds them.
+    pub fn resolve_within(self, dofs: usize, available: Option<u64>) -> SolverKind {
+        match self {
+            SolverKind::Auto
+                if available.is_some_and(|a| 1.1 * estimate_solid_bytes(dofs) > a as f64) =>
+            {
+                SolverKind::Iterative
+            }
+            SolverKind::Auto => SolverKind::Direct,
+            k => k,
+        }
+    }
+}
+
+impl std::fmt::Display for SolverKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Parameters of the iterative solver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IterativeOptions {
+    /// CG stops at ‖r‖₂ ≤ tol ‖b‖₂.
+    pub tol: f64,
+    pub max_iterations: usize,
+    pub amg: AmgOptions,
+}
+
+impl Default for IterativeOptions {
+    fn default() -> Self {
+        Self {
+            tol: 1e-10,
+            max_iterations: 3000,
+            // θ = 0.35 (of the strongest block coupling of either node): on the
+            // coarse clamped rod CG took 155, 89 and 59 iterations for θ = 0.25,
+            // 0.35, 0.5, the last at operator complexity 3.8 and the slowest
+            // overall; the coarse level is factorised up to 3000 unknowns.
+            amg: AmgOptions {
+                strength: 0.35,
+                max_coarse: 3000,
+                ..AmgOptions::default()
+            },
+        }
+    }
+}
+
+/// Counters of the CG solves so far.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct IterativeStats {
+    pub solves: usize,
+    /// CG iterations summed over the solves, and of the last solve.
+    pub iterations: usize,
+    pub last_iterations: usize,
+    pub amg: AmgStats,
+}
+
+/// K_c in CSR form with its elasticity AMG hierarchy.
+pub struct IterativeSolver {
+    a: CsrMatrix,
+    amg: Amg,
+    opts: IterativeOptions,
+    solves: AtomicUsize,
+    iterations: AtomicUsize,
+    last: AtomicUsize,
+}
+
+impl IterativeSolver {
+    /// The hierarchy of the constrained stiffness `kc` (pattern order) of `model`
+    /// under `c`; the near-null space is the six rigid-body modes about the node
+    /// centroid, zero at the fixed DOFs.
+    pub fn new(
+        model: &SolidModel<'_>,
+        kc: &[f64],
+        c: &Constraint,
+        opts: IterativeOptions,
+    ) -> Result<Self, SolidError> {
+        let a = csr(model, kc);
+        let mesh = model.mesh;
+        let centre = mesh.nodes.iter().sum::<Vec3>() / mesh.nodes.len().max(1) as f64;
+        let mut null = rigid_modes(mesh, centre).to_vec();
+        for b in &mut null {
+            for &d in c.dofs() {
+                b[d] = 0.0;
+            }
+        }
+        let amg = Amg::with_near_null_space(a.clone(), 3, null, &opts.amg)
+            .map_err(|e| SolidError::NotPositiveDefinite(format!("AMG set-up: {e}")))?;
+        Ok(Self {
+            a,
+            amg,
+            opts,
+            solves: AtomicUsize::new(0),
+            iterations: AtomicUsize::new(0),
+            last: AtomicUsize::new(0),
+        })
+    }
+
+    /// z = M⁻¹ r: one AMG V-cycle (the preconditioner of CG and LOBPCG).
+    pub fn precondition(&self, r: &[f64], z: &mut [f64]) {
+        self.amg.apply(r, z);
+    }
+
+    /// The multigrid hierarchy.
+    pub fn amg(&self) -> &Amg {
+        &self.amg
+    }
+
+    /// Solve counters and the hierarchy's sizes.
+    pub fn stats(&self) -> IterativeStats {
+        IterativeStats {
+            solves: self.solves.load(Ordering::Relaxed),
+            iterations: self.iterations.load(Ordering::Relaxed),
+            last_iterations: self.last.load(Ordering::Relaxed),
+            amg: self.amg.stats(),
+        }
+    }
+
+    /// Bytes held by K_c (CSR) and the hierarchy.
+    pub fn bytes(&self) -> usize {
+        self.a.bytes() + self.amg.stats().bytes
+    }
+}
+
+impl KcSolver for IterativeSolver {
+    fn solve(&self, rhs: &mut [f64]) -> Result<(), SolidError> {
+        let b = rhs.to_vec();
+        rhs.iter_mut().for_each(|v| *v = 0.0);
+        let out = pcg(
+            &self.a,
+            &self.amg,
+            &b,
+            rhs,
+            self.opts.tol,
+            self.opts.max_iterations,
+        );
+        self.solves.fetch_add(1, Ordering::Relaxed);
+        self.iterations.fetch_add(out.iterations, Ordering::Relaxed);
+        self.last.store(out.iterations, Ordering::Relaxed);
+        if out.converged {
+            Ok(())
+        } else {
+            Err(SolidError::Sparse(format!(
+                "AMG-preconditioned CG did not converge: relative residual {:.1e} after {} \
+                 iterations (tolerance {:.0e})",
+                out.relative_residual, out.iterations, self.opts.tol
+            )))
+        }
+    }
+}
+
+/// The symmetric matrix of values `v` in pattern order as CSR (row i of a
+/// symmetric matrix is its column i, rows sorted within each column).
+fn csr(model: &SolidModel<'_>, v: &[f64]) -> CsrMatrix {
+    let s = model.pattern.symbolic();
+    CsrMatrix {
+        nrows: s.nrows(),
+        ncols: s.ncols(),
+        row_ptr: s.col_ptr().to_vec(),
+        col: s.row_idx().iter().map(|&r| r as u32).collect(),
+        val: v.to_vec(),
+    }
+}
+
+/// The solver of a structure: the Cholesky factor or the AMG-preconditioned CG.
+pub enum StiffnessSolver {
+    Direct(Factor),
+    Iterative(IterativeSolver),
+}
+
+impl StiffnessSolver {
+    /// Builds the `kind` solver (resolved for `auto`) of `kc` under `c`.
+    pub fn new(
+        model: &SolidModel<'_>,
+        kc: &[f64],
+        c: &Constraint,
+        kind: SolverKind,
+    ) -> Result<Self, SolidError> {
+        match kind.resolve(model.dofs()) {
+            SolverKind::Iterative => Ok(Self::Iterative(IterativeSolver::new(
+                model,
+                kc,
+                c,
+                IterativeOptions::default(),
+            )?)),
+            _ => {
+                model.prepare_symbolic()?;
+                Ok(Self::Direct(model.factor(kc)?))
+            }
+        }
+    }
+
+    /// `direct` or `iterative`.
+    pub fn kind(&self) -> SolverKind {
+        match self {
+            Self::Direct(_) => SolverKind::Direct,
+            Self::Iterative(_) => SolverKind::Iterative,
+        }
+    }
+}
+
+impl KcSolver for StiffnessSolver {
+    fn solve(&self, rhs: &mut [f64]) -> Result<(), SolidError> {
+        match self {
+            Self::Direct(f) => f.solve(rhs),
+            Self::Iterative(s) => s.solve(rhs),
+        }
+    }
+}

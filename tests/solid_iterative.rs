@@ -1,0 +1,159 @@
+//! `[solid] solver = "iterative"` (AMG-preconditioned CG, src/solid/solver.rs)
+//! against the direct Cholesky on the paper rod.
+//!
+//! Tolerances: CG stops at ‖r‖ ≤ 10⁻¹⁰ ‖b‖; the error is then at most
+//! κ(K_c)·10⁻¹⁰ in the worst case but, measured in displacement, it is the part of
+//! the residual in the lowest modes, which the AMG-preconditioned CG removes first:
+//! 10⁻⁸ relative (max norm) holds with a margin. The frequencies are Rayleigh
+//! quotients, accurate to the square of the eigenvector error: 10⁻⁶ relative.
+
+mod common;
+
+use aerorod::mesh::{rod_solid_mesh, RodSolidResolution};
+use aerorod::solid::supports::rigid_modes;
+use aerorod::solid::{
+    Constraint, IterativeSolver, KcSolver, SolidModel, SolidSupport, SolverKind, StiffnessSolver,
+};
+use aerorod::Vec3;
+use common::rod::{crossflow, setup, total_load};
+
+fn max_abs(v: &[f64]) -> f64 {
+    v.iter().fold(0.0, |m, x| m.max(x.abs()))
+}
+
+/// Static solutions of the coarse rod, clamped–clamped and inertia relief.
+#[test]
+fn iterative_static_matches_direct() {
+    let (case, mesh, mat) = setup("coarse");
+    let model = SolidModel::assemble(&mesh, mat).unwrap();
+    let f = crossflow(&mesh, total_load(&case));
+    for support in [SolidSupport::ClampedClamped, SolidSupport::InertiaRelief] {
+        let c = Constraint::for_support(&mesh, support).unwrap();
+        let kc = model.constrained_stiffness(&c).unwrap();
+        let direct = StiffnessSolver::new(&model, &kc, &c, SolverKind::Direct).unwrap();
+        let iterative = StiffnessSolver::new(&model, &kc, &c, SolverKind::Iterative).unwrap();
+        assert_eq!(iterative.kind(), SolverKind::Iterative);
+        let a = model.solve_static(&c, &kc, &direct, &f).unwrap();
+        let b = model.solve_static(&c, &kc, &iterative, &f).unwrap();
+        let diff: Vec<f64> = a.u.iter().zip(&b.u).map(|(x, y)| x - y).collect();
+        let rel = max_abs(&diff) / max_abs(&a.u);
+        let StiffnessSolver::Iterative(s) = &iterative else {
+            unreachable!()
+        };
+        println!(
+            "{support}: max |u_direct − u_iterative| / max |u| = {rel:.2e}, CG {} iterations, AMG {:?}",
+            s.stats().last_iterations,
+            s.stats().amg.sizes
+        );
+        assert!(rel < 1e-8, "{support}: {rel:.2e}");
+        let de = (a.strain_energy - b.strain_energy).abs() / a.strain_energy;
+        assert!(de < 1e-8, "{support}: strain energy differs by {de:.2e}");
+        assert!((a.reaction_force - b.reaction_force).norm() < 1e-8 * a.applied_force.norm());
+    }
+}
+
+/// The first six frequencies with the CG inside shift-invert Lanczos, on a coarser
+/// rod than the preset (each Lanczos step is a CG solve: kept short).
+#[test]
+fn iterative_frequencies_match_direct() {
+    let (_, _, mat) = setup("coarse");
+    let rod = common::rod::case().spec.rod.frustum();
+    let res = RodSolidResolution {
+        n_core: 2,
+        n_radial: 1,
+        n_axial: 12,
+    };
+    let mesh = rod_solid_mesh(&rod, res).unwrap();
+    let model = SolidModel::assemble(&mesh, mat).unwrap();
+    for support in [SolidSupport::ClampedClamped, SolidSupport::InertiaRelief] {
+        let c = Constraint::for_support(&mesh, support).unwrap();
+        let kc = model.constrained_stiffness(&c).unwrap();
+        let direct = StiffnessSolver::new(&model, &kc, &c, SolverKind::Direct).unwrap();
+        let iterative = StiffnessSolver::new(&model, &kc, &c, SolverKind::Iterative).unwrap();
+        let a = model.modes(&c, &kc, &direct, 6).unwrap();
+        let b = model.modes(&c, &kc, &iterative, 6).unwrap();
+        assert_eq!(b.frequencies_hz.len(), 6);
+        for (k, (fa, fb)) in a.frequencies_hz.iter().zip(&b.frequencies_hz).enumerate() {
+            let rel = (fa - fb).abs() / fa;
+            println!(
+                "{support} mode {}: {fa:.6} vs {fb:.6} Hz ({rel:.1e})",
+                k + 1
+            );
+            assert!(rel < 1e-6, "{support} mode {}: {rel:.2e}", k + 1);
+        }
+    }
+}
+
+/// The AMG of the clamped stiffness carries the rigid-body modes: on every DOF
+/// where K_c annihilates them (away from the clamps) the smoothed prolongator
+/// maps the coarse near-null space exactly onto them, P B_c = B.
+#[test]
+fn amg_near_null_space_reproduces_rigid_body_modes() {
+    let (_, mesh, mat) = setup("coarse");
+    let model = SolidModel::assemble(&mesh, mat).unwrap();
+    let c = Constraint::for_support(&mesh, SolidSupport::ClampedClamped).unwrap();
+    let kc = model.constrained_stiffness(&c).unwrap();
+    let solver = IterativeSolver::new(&model, &kc, &c, Default::default()).unwrap();
+    let amg = solver.amg();
+    let (p, bc) = (
+        amg.prolongator(0).unwrap(),
+        amg.coarse_near_null_space(0).unwrap(),
+    );
+    assert_eq!(bc.len(), 6);
+    let centre = mesh.nodes.iter().sum::<Vec3>() / mesh.nodes.len() as f64;
+    let fixed = c.mask(model.dofs());
+    let kscale = max_abs(&kc);
+    let mut checked = 0;
+    for (k, mut b) in rigid_modes(&mesh, centre).into_iter().enumerate() {
+        b.iter_mut().zip(&fixed).for_each(|(v, &f)| {
+            if f {
+                *v = 0.0
+            }
+        });
+        let mut kb = vec![0.0; b.len()];
+        model.matvec(&kc, &b, &mut kb);
+        let mut pb = vec![0.0; b.len()];
+        p.matvec(&bc[k], &mut pb);
+        let bmax = max_abs(&b);
+        for i in 0..b.len() {
+            if kb[i].abs() <= 1e-12 * kscale * bmax {
+                checked += 1;
+                assert!(
+                    (pb[i] - b[i]).abs() <= 1e-9 * bmax,
+                    "mode {k} DOF {i}: P B_c = {} vs B = {}",
+                    pb[i],
+                    b[i]
+                );
+            }
+        }
+    }
+    // most of the rod is away from the clamps
+    assert!(checked > 6 * model.dofs() / 2, "{checked} DOFs checked");
+    // and the solver works as a KcSolver
+    let mut x = vec![1.0; model.dofs()];
+    solver.solve(&mut x).unwrap();
+    assert!(x.iter().all(|v| v.is_finite()));
+}
+
+/// `auto` is direct unless the direct estimate does not fit in memory.
+#[test]
+fn auto_solver_falls_back_to_iterative_when_direct_does_not_fit() {
+    let gb = 1_000_000_000u64;
+    let auto = SolverKind::Auto;
+    assert_eq!(
+        auto.resolve_within(17_835, Some(16 * gb)),
+        SolverKind::Direct
+    );
+    assert_eq!(
+        auto.resolve_within(435_963, Some(16 * gb)),
+        SolverKind::Direct
+    );
+    assert_eq!(
+        auto.resolve_within(435_963, Some(6 * gb)),
+        SolverKind::Iterative
+    );
+    assert_eq!(auto.resolve_within(435_963, None), SolverKind::Direct);
+    let direct = SolverKind::Direct;
+    assert_eq!(direct.resolve_within(435_963, Some(gb)), SolverKind::Direct);
+    assert_eq!(SolverKind::default(), SolverKind::Direct);
+}
