@@ -110,20 +110,9 @@ fn shipped_hexahedral_fluid_mesh_reads_with_its_patches() {
         m.patch("symmetry").unwrap().len,
         2 * 20 * 20 + 2 * 8 * (2 * 23 + 16)
     );
-    assert_closed(&m);
     // The bilinear faces are inscribed in the exact surfaces: 32 chords per half
     // circle lose 1 − sin(θ)/θ ≈ θ²/6 = 0.05 % (θ = π/32) of the area.
-    let rod = common::paper_rod();
-    let exact = 0.5 * (rod.lateral_area() + rod.end_areas());
-    let a = patch_area(&m, "rod");
-    assert!(a < exact && a > 0.998 * exact, "rod area {a} vs {exact}");
-    let s: Vec3 = m
-        .patch("symmetry")
-        .unwrap()
-        .faces()
-        .map(|f| m.face_area[f])
-        .sum();
-    assert!(s.y < 0.0 && s.x.abs() < 1e-12 && s.z.abs() < 1e-12);
+    assert_half_rod_domain(&m, 0.998);
 }
 
 #[test]
@@ -136,16 +125,22 @@ fn binary_tetrahedral_fluid_mesh_reads_with_its_patches() {
     assert_eq!(m.patch("rod").unwrap().len, 634);
     assert_eq!(m.patch("farfield").unwrap().len, 718);
     assert_eq!(m.patch("symmetry").unwrap().len, 1268);
-    assert_closed(&m);
     // The faceted half rod surface is inscribed in the exact one: its area is a
     // little smaller. With 1.5 mm facets on radii 1.5–2.5 mm the chord error of the
     // circular sections is a few per cent; 5 % bounds it.
+    assert_half_rod_domain(&m, 0.95);
+}
+
+/// A closed half domain (y ≥ 0) around the paper rod: the rod patch's area is
+/// inscribed in the exact half surface, at least `fraction` of it; the symmetry
+/// patch is the planar half plane y = 0 minus the rod's axial section (its area
+/// vector along −y exactly, up to the faceted far-field circle).
+fn assert_half_rod_domain(m: &FluidMesh, fraction: f64) {
+    assert_closed(m);
     let rod = common::paper_rod();
     let exact = 0.5 * (rod.lateral_area() + rod.end_areas());
-    let a = patch_area(&m, "rod");
-    assert!(a < exact && a > 0.95 * exact, "rod area {a} vs {exact}");
-    // Symmetry plane: the half plane y = 0 minus the rod's axial section, both
-    // planar (exact up to the faceted far-field circle).
+    let a = patch_area(m, "rod");
+    assert!(a < exact && a > fraction * exact, "rod area {a} vs {exact}");
     let s: Vec3 = m
         .patch("symmetry")
         .unwrap()
