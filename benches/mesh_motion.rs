@@ -16,12 +16,7 @@ use aerorod::Vec3;
 use criterion::{criterion_group, criterion_main, Criterion};
 
 fn bench(c: &mut Criterion) {
-    let rod = Frustum {
-        length: 0.098,
-        diameter_small: 0.003,
-        diameter_large: 0.005,
-        bow: 0.0,
-    };
+    let rod = Frustum::PAPER;
     let mesh = rod_fluid_mesh(&rod, &MeshPreset::Medium.params()).expect("mesh");
     let settings = PatchTable::by_name(&mesh, FlowModel::Euler)
         .unwrap()

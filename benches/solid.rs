@@ -11,12 +11,7 @@ use aerorod::mesh::{rod_solid_mesh, RodSolidResolution};
 use aerorod::solid::{loads, Constraint, Isotropic, SolidModel, SolidSupport};
 
 fn bench(c: &mut Criterion) {
-    let rod = Frustum {
-        length: 0.098,
-        diameter_small: 0.003,
-        diameter_large: 0.005,
-        bow: 0.0,
-    };
+    let rod = Frustum::PAPER;
     let res = RodSolidResolution::preset("fine").expect("preset");
     let mesh = rod_solid_mesh(&rod, res).expect("mesh");
     let mat = Isotropic::new(200e9, 0.3, 7850.0).expect("steel");

@@ -13,12 +13,7 @@ use aerorod::mesh::{rod_solid_mesh, RodSolidResolution};
 use aerorod::solid::{loads, Constraint, Isotropic, IterativeSolver, SolidModel, SolidSupport};
 
 fn bench(c: &mut Criterion) {
-    let rod = Frustum {
-        length: 0.098,
-        diameter_small: 0.003,
-        diameter_large: 0.005,
-        bow: 0.0,
-    };
+    let rod = Frustum::PAPER;
     let preset = std::env::var("AEROROD_BENCH_SOLID_PRESET").unwrap_or_else(|_| "fine".into());
     let res = RodSolidResolution::preset(&preset).expect("preset coarse, medium or fine");
     let mesh = rod_solid_mesh(&rod, res).expect("mesh");

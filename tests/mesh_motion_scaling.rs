@@ -12,12 +12,7 @@ use aerorod::mesh::rod_fluid_mesh;
 use aerorod::problem::PatchTable;
 use aerorod::Vec3;
 
-const ROD: Frustum = Frustum {
-    length: 0.098,
-    diameter_small: 0.003,
-    diameter_large: 0.005,
-    bow: 0.0,
-};
+const ROD: Frustum = Frustum::PAPER;
 
 /// Cold and warm iterations of one preset: a 0.5 mm parabolic bend, then the next
 /// coupling iteration's 10 % larger one warm-started from the first (a change of
@@ -78,15 +73,20 @@ fn max_iterations(s: &MotionStats) -> usize {
     s.iterations.into_iter().max().unwrap_or(0)
 }
 
+/// The acceptance: at most 1.5× the coarse iterations on a finer preset.
+fn assert_bounded_growth(coarse: &MotionStats, finer: &MotionStats) {
+    assert!(
+        max_iterations(finer) as f64 <= 1.5 * max_iterations(coarse) as f64,
+        "{coarse:?} -> {finer:?}"
+    );
+}
+
 #[test]
 #[ignore = "builds the medium fluid mesh (242 k cells): about a minute"]
 fn cg_iterations_stay_bounded_from_coarse_to_medium() {
     let (coarse, coarse_warm) = iterations(MeshPreset::Coarse);
     let (medium, medium_warm) = iterations(MeshPreset::Medium);
-    assert!(
-        max_iterations(&medium) as f64 <= 1.5 * max_iterations(&coarse) as f64,
-        "{coarse:?} -> {medium:?}"
-    );
+    assert_bounded_growth(&coarse, &medium);
     assert!(max_iterations(&coarse_warm) <= max_iterations(&coarse));
     assert!(max_iterations(&medium_warm) <= max_iterations(&medium));
 }
@@ -96,8 +96,5 @@ fn cg_iterations_stay_bounded_from_coarse_to_medium() {
 fn cg_iterations_stay_bounded_on_the_fine_preset() {
     let (coarse, _) = iterations(MeshPreset::Coarse);
     let (fine, _) = iterations(MeshPreset::Fine);
-    assert!(
-        max_iterations(&fine) as f64 <= 1.5 * max_iterations(&coarse) as f64,
-        "{coarse:?} -> {fine:?}"
-    );
+    assert_bounded_growth(&coarse, &fine);
 }

@@ -17,6 +17,15 @@ pub struct Frustum {
 }
 
 impl Frustum {
+    /// The paper's profiled rod: L = 98 mm, D = 3 mm at x = 0 and 5 mm at x = L,
+    /// straight (the benchmarks' and tests' reference geometry).
+    pub const PAPER: Frustum = Frustum {
+        length: 0.098,
+        diameter_small: 0.003,
+        diameter_large: 0.005,
+        bow: 0.0,
+    };
+
     /// D(x), m (clamped to the rod's extent).
     pub fn diameter(&self, x: f64) -> f64 {
         let xi = (x / self.length).clamp(0.0, 1.0);
@@ -98,12 +107,7 @@ mod tests {
     use super::*;
 
     fn paper() -> Frustum {
-        Frustum {
-            length: 0.098,
-            diameter_small: 0.003,
-            diameter_large: 0.005,
-            bow: 0.0,
-        }
+        Frustum::PAPER
     }
 
     #[test]

@@ -22,12 +22,7 @@ pub const FLUID_FIELDS: [&str; 6] = [
 
 /// The paper's rod (docs/references.md): L = 98 mm, D = 3 mm at x = 0, 5 mm at x = L.
 pub fn paper_rod() -> Frustum {
-    Frustum {
-        length: 0.098,
-        diameter_small: 0.003,
-        diameter_large: 0.005,
-        bow: 0.0,
-    }
+    Frustum::PAPER
 }
 
 /// `cases/profiled-rod` in this repository.
