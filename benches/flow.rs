@@ -163,7 +163,7 @@ fn newton_parts(
     let assemble = |jac: &mut BlockMatrix| {
         let o = &p.opt;
         jac.assemble(
-            mesh, d, &p.gas, o.flux, &o.inf, o.mach_inf, &scale, p.u, &time_diag,
+            mesh, d, &p.gas, o.flux, &o.inf, o.mach_inf, &scale, p.u, &time_diag, None,
         )
     };
     g.bench_function("newton_jacobian_assembly", |bch| {

@@ -80,7 +80,12 @@ impl BlockMatrix {
         self.diag.len()
     }
 
-    /// Assembles V/Δt + ∂R₁/∂U at `u` for `flux`: `time_diag[i]` = V_i/Δt_i.
+    /// Assembles V/Δt + ∂R₁/∂U at `u` for `flux`: `time_diag[i]` = V_i/Δt_i. With
+    /// `viscous_kappa` (per face, viscous models) it adds the thin-layer diffusion
+    /// approximation of the viscous flux Jacobian, F_v,f ≈ −κ_f D (U_j − U_i) out of
+    /// cell i with D = diag(0, 1, 1, 1, 1) (momentum and energy diffuse, mass does
+    /// not; at a no-slip wall U_j = 0 in momentum), see
+    /// [`super::viscous::diffusion_coefficients`].
     #[allow(clippy::too_many_arguments)]
     pub fn assemble(
         &mut self,
@@ -93,8 +98,10 @@ impl BlockMatrix {
         scale: &[f64; 5],
         u: &[Cons],
         time_diag: &[f64],
+        viscous_kappa: Option<&[f64]>,
     ) {
         let ni = d.n_internal;
+        let diffusion = Block::from_diagonal(&Vec5::new(0.0, 1.0, 1.0, 1.0, 1.0));
         let face = FaceFlux {
             gas,
             flux,
@@ -114,30 +121,11 @@ impl BlockMatrix {
                 } else {
                     [face.boundary(&u[o], n, &d.bc[f - ni]) * a, Block::zeros()]
                 };
-            });
-        self.gather(mesh, d, time_diag);
-    }
-
-    /// Adds the thin-layer diffusion approximation of the viscous flux Jacobian,
-    /// F_v,f ≈ −κ_f D (U_j − U_i) out of cell i with D = diag(0, 1, 1, 1, 1) (momentum
-    /// and energy diffuse, mass does not) and κ_f = (μ + μ_t)|S| / (ρ |d·n|) per face
-    /// (at a no-slip wall U_j = 0 in momentum), then regathers the rows.
-    pub fn add_viscous_diffusion(
-        &mut self,
-        mesh: &FluidMesh,
-        d: &Discretization,
-        kappa: &[f64],
-        time_diag: &[f64],
-    ) {
-        let diffusion = Block::from_diagonal(&Vec5::new(0.0, 1.0, 1.0, 1.0, 1.0));
-        self.face_jac
-            .par_iter_mut()
-            .zip(kappa.par_iter())
-            .enumerate()
-            .for_each(|(f, (jac, &k))| {
-                jac[0] += diffusion * k;
-                if f < d.n_internal {
-                    jac[1] -= diffusion * k;
+                if let Some(kappa) = viscous_kappa {
+                    jac[0] += diffusion * kappa[f];
+                    if f < ni {
+                        jac[1] -= diffusion * kappa[f];
+                    }
                 }
             });
         self.gather(mesh, d, time_diag);

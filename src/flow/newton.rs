@@ -52,6 +52,10 @@ impl Stepper for NewtonStepper {
         local_diagonal(cx.mesh, lam, cx.cfl, 0.0, &mut self.time_diag);
         local_diagonal(cx.mesh, lam, cx.cfl, 0.5, &mut self.weight);
         let o = cx.opt;
+        let kappa = o.viscous.map(|_| {
+            diffusion_coefficients(cx.mesh, cx.disc, &ws.prim, &ws.viscous, &mut self.kappa);
+            self.kappa.as_slice()
+        });
         self.jac.assemble(
             cx.mesh,
             cx.disc,
@@ -62,12 +66,8 @@ impl Stepper for NewtonStepper {
             &cx.u_scale,
             u,
             &self.time_diag,
+            kappa,
         );
-        if o.viscous.is_some() {
-            diffusion_coefficients(cx.mesh, cx.disc, &ws.prim, &ws.viscous, &mut self.kappa);
-            self.jac
-                .add_viscous_diffusion(cx.mesh, cx.disc, &self.kappa, &self.time_diag);
-        }
         if !self.ilu.factor(&mut self.jac) {
             // A singular pivot: no step this time (the CFL controller cuts back).
             return Some(0);

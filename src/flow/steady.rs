@@ -211,11 +211,12 @@ pub fn solve(
     // iteration costs a few per cent of a Newton one.
     let mut startup = (num.time_scheme == TimeScheme::Newton && !warm)
         .then(|| stepper::for_scheme(TimeScheme::LuSgs, mesh, &pb.disc, num));
-    let scheme_now = |startup: &Option<_>| match startup {
-        Some(_) => TimeScheme::LuSgs,
-        None => num.time_scheme,
+    let first_scheme = if startup.is_some() {
+        TimeScheme::LuSgs
+    } else {
+        num.time_scheme
     };
-    let mut cfl = Cfl::for_scheme(scheme_now(&startup), num);
+    let mut cfl = Cfl::for_scheme(first_scheme, num);
     let mut good = GoodState::new(&u, &ws.nu_tilde);
     let mut settled = ForceSettled::new(num.cd_tolerance, num.cd_window);
     let mut phases = Phases::new(warm);

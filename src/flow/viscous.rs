@@ -203,7 +203,7 @@ impl ViscousWorkspace {
 }
 
 /// The diffusion coefficient κ_f = (μ + μ_t)|S| / (ρ |d·n|) of every face for the
-/// approximate viscous Jacobian ([`super::jacobian::BlockMatrix::add_viscous_diffusion`]):
+/// approximate viscous Jacobian ([`super::jacobian::BlockMatrix::assemble`]):
 /// cell averages and the centroid distance inside, the owner and the wall distance
 /// at no-slip walls, zero on the other boundaries. Uses `vw`'s viscosities of the
 /// last residual evaluation.
