@@ -48,6 +48,9 @@ pub struct FlowSpec {
     pub newton_cfl: f64,
     pub newton_krylov_dim: usize,
     pub newton_krylov_tol: f64,
+    /// `time_scheme = "newton"`: Newton takes over from LU-SGS once the second-order
+    /// residual has fallen to this fraction of its peak (1: at once).
+    pub newton_switch: f64,
     /// Most iterations of the Rusanov first-order start, and of the chosen flux at
     /// first order; each start phase also ends at a residual drop of `phase_drop`.
     pub startup_iterations: usize,
@@ -94,6 +97,7 @@ impl Default for FlowSpec {
             newton_cfl: n.newton_cfl_max,
             newton_krylov_dim: n.newton_krylov_dim,
             newton_krylov_tol: n.newton_krylov_tol,
+            newton_switch: n.newton_switch,
             startup_iterations: n.startup_iterations,
             first_order_iterations: n.first_order_iterations,
             phase_drop: n.phase_drop,
@@ -131,6 +135,7 @@ impl FlowSpec {
             newton_cfl_max: self.newton_cfl,
             newton_krylov_dim: self.newton_krylov_dim,
             newton_krylov_tol: self.newton_krylov_tol,
+            newton_switch: self.newton_switch,
             newton_second_order: false,
             startup_iterations: self.startup_iterations,
             first_order_iterations: self.first_order_iterations,
@@ -176,6 +181,12 @@ pub(super) fn validate_flow(f: &FlowSpec) -> Result<(), (String, String)> {
         if !(v > 0.0 && v < 1.0) {
             return bad(key, format!("must lie in (0, 1) (got {v})"));
         }
+    }
+    if !(f.newton_switch > 0.0 && f.newton_switch <= 1.0) {
+        return bad(
+            "newton_switch",
+            format!("must lie in (0, 1] (got {})", f.newton_switch),
+        );
     }
     if !(f.cd_tolerance.is_finite() && f.cd_tolerance >= 0.0) {
         return bad(

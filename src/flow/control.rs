@@ -59,6 +59,25 @@ impl Phases {
     }
 }
 
+/// When Newton takes over from its LU-SGS start-up: in the second-order phase, once
+/// the residual has fallen to `newton_switch` × its peak in that phase. While the
+/// bow shock settles and the limiter switches, a Newton step lowers the coarse rod's
+/// residual by only ≈ 0.7 for the cost of ≈ 20 LU-SGS steps, which lower it by
+/// ≈ 0.93 each; Newton pays once the iteration nears its quadratic end-game.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Handover {
+    peak: f64,
+}
+
+impl Handover {
+    /// Records the residual drop of a second-order iteration; true when Newton
+    /// should take over.
+    pub fn ready(&mut self, num: &Numerics, drop: f64) -> bool {
+        self.peak = self.peak.max(drop);
+        num.newton_switch >= 1.0 || drop <= num.newton_switch * self.peak
+    }
+}
+
 /// The CFL: grows by `cfl_growth` per iteration up to `cap`, halves (not below
 /// `cfl_start`) when the residual jumps by more than 2×; the cap halves after each
 /// divergence. With `ser`, switched evolution relaxation (Mulder & van Leer, J.

@@ -49,6 +49,23 @@ pub struct NewtonSystem<'a> {
     pub scale: [f64; 5],
 }
 
+impl NewtonSystem<'_> {
+    /// ⟨a, b⟩ weighted per cell by 1/D_i² and per component by 1/s_k².
+    fn dot(&self, a: &[Cons], b: &[Cons]) -> f64 {
+        super::reduction::sum(a.len(), |i| {
+            let w = 1.0 / (self.diag[i] * self.diag[i]);
+            (0..5)
+                .map(|k| a[i][k] * b[i][k] * w / (self.scale[k] * self.scale[k]))
+                .sum::<f64>()
+        })
+    }
+
+    /// The weighted norm of the right-hand side R.
+    pub fn rhs_norm(&self) -> f64 {
+        self.dot(self.res, self.res).sqrt()
+    }
+}
+
 impl Krylov {
     pub fn new(mesh: &FluidMesh, dim: usize) -> Self {
         let nc = mesh.n_cells();
@@ -73,14 +90,7 @@ impl Krylov {
         precond: &mut dyn FnMut(&[Cons], &mut [Cons]),
     ) -> f64 {
         let dim = self.v.len() - 1;
-        let wdot = |a: &[Cons], b: &[Cons]| -> f64 {
-            super::reduction::sum(a.len(), |i| {
-                let w = 1.0 / (s.diag[i] * s.diag[i]);
-                (0..5)
-                    .map(|k| a[i][k] * b[i][k] * w / (s.scale[k] * s.scale[k]))
-                    .sum::<f64>()
-            })
-        };
+        let wdot = |a: &[Cons], b: &[Cons]| s.dot(a, b);
         // v0 = b / |b|, b = −R.
         self.v[0]
             .par_iter_mut()

@@ -1,12 +1,15 @@
 //! The Newton–Krylov stepper (`time_scheme = "newton"`): pseudo-transient Newton
 //! (Kelley & Keyes, SIAM J. Numer. Anal. 35 (1998) 508–523) on
 //! (V/Δt + ∂R/∂U) ΔU = −R, with the Jacobian of the full (second-order, viscous)
-//! residual applied matrix-free ([`super::gmres`], FGMRES) and right-preconditioned
+//! residual applied matrix-free ([`super::gmres`], GMRES) and right-preconditioned
 //! by the block ILU(0) ([`super::ilu`]) of the assembled first-order Jacobian of the
 //! same flux and boundary conditions ([`super::jacobian`]), plus, for the viscous
 //! models, a thin-layer diffusion approximation of the viscous flux Jacobian. With the switched-
 //! evolution-relaxation CFL of [`super::control::Cfl`] growing to 10⁴…10⁶ the step
-//! tends to Newton's, and the iteration converges to machine precision.
+//! tends to Newton's, and the iteration converges to machine precision. Each linear
+//! solve goes to the Eisenstat–Walker tolerance ([`Forcing`]). The steady driver
+//! hands the iteration to Newton only once LU-SGS has carried the second-order
+//! transient down ([`super::control::Handover`]).
 
 use super::gas::Cons;
 use super::gmres::{Krylov, NewtonSystem};
@@ -28,6 +31,48 @@ pub struct NewtonStepper {
     /// Per-face viscous diffusion coefficients (viscous models only).
     kappa: Vec<f64>,
     krylov: Krylov,
+    forcing: Forcing,
+}
+
+/// The Eisenstat–Walker forcing term, the relative tolerance of each linear solve
+/// (SIAM J. Sci. Comput. 17 (1996) 16–32, choice 2 with γ = 0.9, α = 2):
+/// η_k = γ (‖R_k‖/‖R_{k−1}‖)², raised to γ η_{k−1}² when that exceeds 0.1 (the
+/// safeguard against a sudden over-solve), kept within [η_min, [`Self::MAX`]]. Loose
+/// while the residual falls slowly (the pseudo-transient and limiter-switching
+/// phase, where a tighter solve buys nothing), tight in the quadratic end-game.
+#[derive(Debug, Clone, Copy)]
+struct Forcing {
+    prev_norm: f64,
+    prev_eta: f64,
+}
+
+impl Forcing {
+    const GAMMA: f64 = 0.9;
+    /// Loosest tolerance: the coarse paper rod converges in the same 14 Newton
+    /// iterations with 0.05, 0.1 and 0.3, and 0.3 needs the fewest Krylov steps.
+    const MAX: f64 = 0.3;
+
+    fn new() -> Self {
+        Self {
+            prev_norm: f64::NAN,
+            prev_eta: f64::NAN,
+        }
+    }
+
+    /// η for a right-hand side of norm `norm`, at least `eta_min`.
+    fn next(&mut self, norm: f64, eta_min: f64) -> f64 {
+        let mut eta = Self::MAX;
+        if self.prev_norm.is_finite() && self.prev_norm > 0.0 {
+            eta = Self::GAMMA * (norm / self.prev_norm).powi(2);
+            let safeguard = Self::GAMMA * self.prev_eta.powi(2);
+            if safeguard > 0.1 {
+                eta = eta.max(safeguard);
+            }
+        }
+        let eta = eta.clamp(eta_min.min(Self::MAX), Self::MAX);
+        (self.prev_norm, self.prev_eta) = (norm, eta);
+        eta
+    }
 }
 
 impl NewtonStepper {
@@ -42,6 +87,7 @@ impl NewtonStepper {
             du: vec![[0.0; 5]; nc],
             kappa: vec![0.0; mesh.n_faces()],
             krylov: Krylov::new(mesh, krylov_dim),
+            forcing: Forcing::new(),
         }
     }
 }
@@ -88,9 +134,8 @@ impl Stepper for NewtonStepper {
         };
         let (ilu, lu) = (&self.ilu, &self.jac);
         let mut precond = |v: &[Cons], z: &mut [Cons]| ilu.solve(lu, v, z);
-        let rel = self
-            .krylov
-            .solve(&sys, cx.num.newton_krylov_tol, &mut self.du, &mut precond);
+        let tol = self.forcing.next(sys.rhs_norm(), cx.num.newton_krylov_tol);
+        let rel = self.krylov.solve(&sys, tol, &mut self.du, &mut precond);
         if rel.is_nan() {
             return Some(0);
         }

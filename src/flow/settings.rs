@@ -98,10 +98,14 @@ pub struct Numerics {
     /// GMRES: Krylov dimension and relative linear tolerance.
     pub krylov_dim: usize,
     pub krylov_tol: f64,
-    /// Newton: CFL cap, Krylov dimension and relative linear tolerance.
+    /// Newton: CFL cap, Krylov dimension and the tightest relative linear tolerance
+    /// of the Eisenstat–Walker forcing ([`super::newton`]).
     pub newton_cfl_max: f64,
     pub newton_krylov_dim: usize,
     pub newton_krylov_tol: f64,
+    /// Newton takes over from the LU-SGS start-up once the second-order residual has
+    /// fallen to this fraction of its peak (1: at the start of the second-order phase).
+    pub newton_switch: f64,
     /// GMRES Jacobian of the full second-order residual (Newton) instead of the
     /// first-order one (defect correction, more robust).
     pub newton_second_order: bool,
@@ -144,7 +148,8 @@ impl Default for Numerics {
             krylov_tol: 0.05,
             newton_cfl_max: 1e6,
             newton_krylov_dim: 30,
-            newton_krylov_tol: 1e-2,
+            newton_krylov_tol: 1e-3,
+            newton_switch: 0.02,
             newton_second_order: false,
             startup_iterations: 200,
             first_order_iterations: 100,

@@ -5,7 +5,7 @@
 
 use std::time::Instant;
 
-use super::control::{Cfl, ForceSettled, GoodState, Phases};
+use super::control::{Cfl, ForceSettled, GoodState, Handover, Phases};
 use super::discretization::Discretization;
 use super::forces::{integrate, Forces};
 use super::friction::{add_friction, LoadSplit, ViscousFields};
@@ -206,11 +206,13 @@ pub fn solve(
     let mut reference = state.reference_residual;
     let warm = reference.is_some();
     let mut stepper = stepper::for_scheme(num.time_scheme, mesh, &pb.disc, num);
-    // Newton marches the first-order start-up with LU-SGS: while the bow shock
-    // forms, the update limit, not the linear solve, sets the pace, and an LU-SGS
-    // iteration costs a few per cent of a Newton one.
+    // Newton marches the first-order start-up and the second-order transient with
+    // LU-SGS: while the bow shock forms and settles, the update limit and the limiter,
+    // not the linear solve, set the pace, and an LU-SGS iteration costs a few per
+    // cent of a Newton one ([`Handover`]).
     let mut startup = (num.time_scheme == TimeScheme::Newton && !warm)
         .then(|| stepper::for_scheme(TimeScheme::LuSgs, mesh, &pb.disc, num));
+    let mut handover = Handover::default();
     let first_scheme = if startup.is_some() {
         TimeScheme::LuSgs
     } else {
@@ -226,9 +228,6 @@ pub fn solve(
         if phases.advance(num, drop) {
             drop = f64::NAN;
             cfl.reset_history();
-            if phases.is_final() && startup.take().is_some() {
-                cfl.switch_scheme(num.time_scheme, num);
-            }
             continue;
         }
         let opt = pb.options(&phases);
@@ -245,6 +244,11 @@ pub fn solve(
             good.restart_from_good(&mut u, &mut ws.nu_tilde);
             settled.clear();
             continue;
+        }
+        if phases.is_final() && startup.is_some() && handover.ready(num, drop) {
+            startup = None;
+            cfl.switch_scheme(num.time_scheme, num);
+            cfl.reset_history();
         }
         (forces, split) = pb.forces(&ws);
         let cd = forces.as_ref().map(|f| f.coefficients.CD);
