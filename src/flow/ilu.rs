@@ -4,12 +4,13 @@
 //! incomplete factorisation L U ≈ A on A's own pattern, L unit block-lower, in the
 //! mesh's cell order; the couplings between parts are dropped, so that the parts
 //! factorise and solve in parallel. The factors overwrite A's values; the diagonal
-//! blocks of U are kept inverted.
+//! blocks of U are kept inverted. Arithmetic is in double precision, storage in the
+//! matrix's single precision.
 
 use rayon::prelude::*;
 
 use super::gas::Cons;
-use super::jacobian::{Block, BlockMatrix, Vec5};
+use super::jacobian::{BlockMatrix, StoredBlock};
 
 /// Row parts of the factorisation. Fixed (not the thread count), so that the
 /// iterates do not depend on the machine; the built-in meshes number their cells
@@ -24,7 +25,7 @@ pub struct BlockIlu {
     /// Per row, the first and one-past-last slot whose column lies in the row's part.
     inside: Vec<(usize, usize)>,
     /// (U_ii)⁻¹.
-    inv_diag: Vec<Block>,
+    inv_diag: Vec<StoredBlock>,
 }
 
 /// The block pattern (CSR) of the matrix.
@@ -61,7 +62,7 @@ impl BlockIlu {
         Self {
             bounds,
             inside,
-            inv_diag: vec![Block::zeros(); n],
+            inv_diag: vec![StoredBlock::zeros(); n],
         }
     }
 
@@ -118,15 +119,16 @@ impl BlockIlu {
 impl Part<'_> {
     /// ILU(0) of the part's rows; `val` holds its slots from `row_start[rows.start]`,
     /// `inv` its pivots.
-    fn factor(&self, val: &mut [Block], inv: &mut [Block]) -> bool {
+    fn factor(&self, val: &mut [StoredBlock], inv: &mut [StoredBlock]) -> bool {
         let a = self.a;
         let (r0, off) = (self.rows.start, a.row_start[self.rows.start]);
+        let wide = |b: &StoredBlock| b.cast::<f64>();
         for i in self.rows.clone() {
             let (s, e) = self.inside[i];
             for kk in s..a.diag[i] {
                 let k = a.col[kk];
-                let lik = val[kk - off] * inv[k - r0];
-                val[kk - off] = lik;
+                let lik = wide(&val[kk - off]) * wide(&inv[k - r0]);
+                val[kk - off] = lik.cast();
                 // A_ij −= L_ik U_kj for j > k in both rows i and k (inside the part).
                 let (ks, ke) = (a.diag[k] + 1, self.inside[k].1);
                 let (mut p, mut q) = (kk + 1, ks);
@@ -135,16 +137,16 @@ impl Part<'_> {
                         std::cmp::Ordering::Less => p += 1,
                         std::cmp::Ordering::Greater => q += 1,
                         std::cmp::Ordering::Equal => {
-                            let ukj = val[q - off];
-                            val[p - off] -= lik * ukj;
+                            let aij = wide(&val[p - off]) - lik * wide(&val[q - off]);
+                            val[p - off] = aij.cast();
                             p += 1;
                             q += 1;
                         }
                     }
                 }
             }
-            match val[a.diag[i] - off].try_inverse() {
-                Some(d) if d.iter().all(|x| x.is_finite()) => inv[i - r0] = d,
+            match wide(&val[a.diag[i] - off]).try_inverse() {
+                Some(d) if d.iter().all(|x| x.is_finite()) => inv[i - r0] = d.cast(),
                 _ => return false,
             }
         }
@@ -152,21 +154,34 @@ impl Part<'_> {
     }
 
     /// Forward and backward substitution of the part; `z` holds its rows.
-    fn solve(&self, val: &[Block], inv_diag: &[Block], v: &[Cons], z: &mut [Cons]) {
+    fn solve(&self, val: &[StoredBlock], inv_diag: &[StoredBlock], v: &[Cons], z: &mut [Cons]) {
         let (lu, r0) = (self.a, self.rows.start);
         for i in self.rows.clone() {
-            let mut acc = Vec5::from(v[i]);
+            let mut acc = v[i];
             for k in self.inside[i].0..lu.diag[i] {
-                acc -= val[k] * Vec5::from(z[lu.col[k] - r0]);
+                sub_product(&mut acc, &val[k], &z[lu.col[k] - r0]);
             }
-            z[i - r0] = acc.into();
+            z[i - r0] = acc;
         }
         for i in self.rows.clone().rev() {
-            let mut acc = Vec5::from(z[i - r0]);
+            let mut acc = z[i - r0];
             for k in lu.diag[i] + 1..self.inside[i].1 {
-                acc -= val[k] * Vec5::from(z[lu.col[k] - r0]);
+                sub_product(&mut acc, &val[k], &z[lu.col[k] - r0]);
             }
-            z[i - r0] = (inv_diag[i] * acc).into();
+            let mut out = [0.0; 5];
+            sub_product(&mut out, &inv_diag[i], &acc);
+            z[i - r0] = out.map(|x| -x);
+        }
+    }
+}
+
+/// acc −= B x, in double precision.
+#[inline]
+fn sub_product(acc: &mut Cons, b: &StoredBlock, x: &Cons) {
+    for (c, xc) in x.iter().enumerate() {
+        let column = b.column(c);
+        for r in 0..5 {
+            acc[r] -= f64::from(column[r]) * xc;
         }
     }
 }

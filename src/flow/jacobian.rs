@@ -8,7 +8,11 @@
 //! conservative variables with steps h_k = 10⁻⁷ (|U_k| + 10⁻² s_k), s the
 //! free-stream scales: truncation and round-off errors ≈ 10⁻⁷ relative, ample for a
 //! preconditioner (the Newton matrix-vector products use the full residual).
-//! Stored in compressed rows with sorted columns for the block ILU(0) of [`super::ilu`].
+//! Stored in compressed rows with sorted columns for the block ILU(0) of [`super::ilu`],
+//! in single precision (mixed-precision preconditioning: the blocks are computed
+//! and factorised in double precision, stored in single, which halves the memory
+//! traffic of every preconditioner application; its relative rounding of 6·10⁻⁸ is
+//! far below the 10⁻⁷ of the differences and changes no convergence history).
 
 use nalgebra::{SMatrix, SVector};
 use rayon::prelude::*;
@@ -20,19 +24,44 @@ use crate::mesh::FluidMesh;
 
 pub type Block = SMatrix<f64, 5, 5>;
 pub type Vec5 = SVector<f64, 5>;
+/// A stored block (single precision).
+pub type StoredBlock = SMatrix<f32, 5, 5>;
 
 /// Block-sparse matrix in compressed rows; the columns of a row are sorted.
 #[derive(Debug, Clone)]
 pub struct BlockMatrix {
     pub row_start: Vec<usize>,
     pub col: Vec<usize>,
-    pub val: Vec<Block>,
+    pub val: Vec<StoredBlock>,
     /// Index of the diagonal block of each row in `col`/`val`.
     pub diag: Vec<usize>,
-    /// Per internal face: the slots of (owner, neighbour) and (neighbour, owner).
+    /// Per internal face: the slots of (owner, neighbour) and (neighbour, owner),
+    /// each slot belonging to this face alone.
     face_slot: Vec<[usize; 2]>,
-    /// Per internal face ∂F̂/∂U_o, ∂F̂/∂U_n (× |S|); per boundary face the total one.
-    face_jac: Vec<[Block; 2]>,
+    /// Per boundary face, the total d F̂(U, G(U))/dU (× |S|).
+    boundary_jac: Vec<Block>,
+}
+
+/// `val` shared by the threads of one assembly pass, each writing only slots no
+/// other writes and reading only slots no one writes in that pass.
+struct Slots(*mut StoredBlock);
+
+// SAFETY: every pass below partitions the written slots among its tasks (see the
+// comments there), so no slot is written twice or read while written.
+unsafe impl Sync for Slots {}
+
+impl Slots {
+    /// # Safety
+    /// No other task may access slot `k` during this pass.
+    unsafe fn write(&self, k: usize, b: &Block) {
+        unsafe { *self.0.add(k) = b.cast::<f32>() }
+    }
+
+    /// # Safety
+    /// No task may write slot `k` during this pass.
+    unsafe fn read(&self, k: usize) -> Block {
+        unsafe { (*self.0.add(k)).cast::<f64>() }
+    }
 }
 
 impl BlockMatrix {
@@ -67,8 +96,8 @@ impl BlockMatrix {
             })
             .collect();
         Self {
-            val: vec![Block::zeros(); col.len()],
-            face_jac: vec![[Block::zeros(); 2]; mesh.n_faces()],
+            val: vec![StoredBlock::zeros(); col.len()],
+            boundary_jac: vec![Block::zeros(); mesh.n_faces() - d.n_internal],
             row_start,
             col,
             diag,
@@ -109,67 +138,63 @@ impl BlockMatrix {
             mach_inf,
             scale,
         };
-        self.face_jac
+        let kappa = |f: usize| viscous_kappa.map_or(0.0, |k| k[f]);
+        let slots = Slots(self.val.as_mut_ptr());
+        // Off-diagonal slots: (o, n) = ∂F̂/∂U_n, (n, o) = −∂F̂/∂U_o; each face owns
+        // its two slots, so the writes of the tasks never meet.
+        let face_slot = &self.face_slot;
+        (0..ni).into_par_iter().for_each(|f| {
+            let (o, nb) = (mesh.owner[f], mesh.neighbour[f]);
+            let [jo, jn] = face.internal(&u[o], &u[nb], &d.normal[f]);
+            let k = diffusion * kappa(f);
+            let a = d.area[f];
+            // SAFETY: slots face_slot[f] belong to face f alone.
+            unsafe {
+                slots.write(face_slot[f][0], &(jn * a - k));
+                slots.write(face_slot[f][1], &(-(jo * a + k)));
+            }
+        });
+        self.boundary_jac
             .par_iter_mut()
             .enumerate()
-            .for_each(|(f, jac)| {
-                let (n, a) = (&d.normal[f], d.area[f]);
-                let o = mesh.owner[f];
-                *jac = if f < ni {
-                    face.internal(&u[o], &u[mesh.neighbour[f]], n)
-                        .map(|b| b * a)
-                } else {
-                    [face.boundary(&u[o], n, &d.bc[f - ni]) * a, Block::zeros()]
-                };
-                if let Some(kappa) = viscous_kappa {
-                    jac[0] += diffusion * kappa[f];
-                    if f < ni {
-                        jac[1] -= diffusion * kappa[f];
-                    }
-                }
+            .for_each(|(b, jac)| {
+                let f = ni + b;
+                *jac = face.boundary(&u[mesh.owner[f]], &d.normal[f], &d.bc[b]) * d.area[f]
+                    + diffusion * kappa(f);
             });
-        self.gather(mesh, d, time_diag);
-    }
-
-    /// Row i: diag = V/Δt + Σ_f ±∂F̂_f/∂U_i, off-diagonal (i, j) = ±∂F̂_f/∂U_j.
-    fn gather(&mut self, mesh: &FluidMesh, d: &Discretization, time_diag: &[f64]) {
-        let (row_start, face_jac, face_slot) = (&self.row_start, &self.face_jac, &self.face_slot);
-        let mut rows: Vec<&mut [Block]> = Vec::with_capacity(self.diag.len());
-        let mut rest = self.val.as_mut_slice();
-        for r in 0..self.diag.len() {
-            let (head, tail) = rest.split_at_mut(row_start[r + 1] - row_start[r]);
-            rows.push(head);
-            rest = tail;
-        }
         let diag = &self.diag;
-        rows.into_par_iter().enumerate().for_each(|(c, row)| {
-            row.iter_mut().for_each(|b| *b = Block::zeros());
-            let base = row_start[c];
-            row[diag[c] - base] = Block::identity() * time_diag[c];
-            for &f in mesh.cell_faces(c) {
-                let [jo, jn] = &face_jac[f];
-                if f >= d.n_internal {
-                    row[diag[c] - base] += jo;
-                } else if mesh.owner[f] == c {
-                    row[diag[c] - base] += jo;
-                    row[face_slot[f][0] - base] += jn;
-                } else {
-                    row[diag[c] - base] -= jn;
-                    row[face_slot[f][1] - base] -= jo;
-                }
-            }
+        // SAFETY: this pass writes the diagonal slots (row c's by task c alone) and
+        // reads off-diagonal ones only.
+        (0..diag.len()).into_par_iter().for_each(|c| unsafe {
+            slots.write(diag[c], &self.diagonal(mesh, d, time_diag[c], c, &slots));
         });
     }
 
-    /// y = A x.
-    pub fn mul(&self, x: &[Cons], y: &mut [Cons]) {
-        y.par_iter_mut().enumerate().for_each(|(r, out)| {
-            let mut acc = Vec5::zeros();
-            for k in self.row_start[r]..self.row_start[r + 1] {
-                acc += self.val[k] * Vec5::from(x[self.col[k]]);
+    /// Row c's diagonal block V/Δt + Σ_f ±∂F̂_f/∂U_c. Over an internal face the
+    /// owner's ∂F̂/∂U_o is minus the neighbour row's (n, o) slot and the neighbour's
+    /// −∂F̂/∂U_n minus the owner row's (o, n) slot: the diagonal is the negated sum of
+    /// the off-diagonal blocks of its column, plus the boundary faces.
+    ///
+    /// # Safety
+    /// No task may write the off-diagonal slots of `slots` meanwhile.
+    unsafe fn diagonal(
+        &self,
+        mesh: &FluidMesh,
+        d: &Discretization,
+        time_diag: f64,
+        c: usize,
+        slots: &Slots,
+    ) -> Block {
+        let mut sum = Block::identity() * time_diag;
+        for &f in mesh.cell_faces(c) {
+            if f >= d.n_internal {
+                sum += self.boundary_jac[f - d.n_internal];
+            } else {
+                let other = usize::from(mesh.owner[f] == c);
+                sum -= unsafe { slots.read(self.face_slot[f][other]) };
             }
-            *out = acc.into();
-        });
+        }
+        sum
     }
 }
 
