@@ -72,15 +72,17 @@ pub fn gradients(
     });
 }
 
-/// Venkatakrishnan limiter Φ(Δ₋, Δ₊; ε²).
+/// Venkatakrishnan limiter Φ(Δ₋, Δ₊; ε²), with the common factor Δ₋ cancelled:
+/// Φ = (Δ₊² + ε² + 2Δ₋Δ₊) / (Δ₊² + 2Δ₋² + Δ₋Δ₊ + ε²) (1 at Δ₋ = 0; Δ₋Δ₊ ≥ 0 by the
+/// choice of Δ₊, so Φ ≥ 0; capped at 1).
 #[inline]
 fn venkat(dm: f64, dp: f64, eps2: f64) -> f64 {
-    let num = (dp * dp + eps2) * dm + 2.0 * dm * dm * dp;
-    let den = dm * (dp * dp + 2.0 * dm * dm + dp * dm + eps2);
-    if den.abs() < 1e-300 {
-        1.0
+    let (dp2, dmdp) = (dp * dp + eps2, dm * dp);
+    let den = dp2 + 2.0 * dm * dm + dmdp;
+    if den > 0.0 {
+        ((dp2 + 2.0 * dmdp) / den).min(1.0)
     } else {
-        (num / den).clamp(0.0, 1.0)
+        1.0
     }
 }
 
