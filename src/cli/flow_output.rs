@@ -38,7 +38,14 @@ pub fn write_all(
         written.push(path);
     }
 
-    let mut res = CsvTable::new(["iteration", "residual", "residual_drop", "cfl", "cd"]);
+    let mut res = CsvTable::new([
+        "iteration",
+        "residual",
+        "residual_drop",
+        "cfl",
+        "cd",
+        "linear_iterations",
+    ]);
     for h in &r.history {
         res.push(vec![
             h.iteration as f64,
@@ -46,6 +53,7 @@ pub fn write_all(
             h.residual_drop,
             h.cfl,
             h.cd,
+            h.linear_iterations as f64,
         ]);
     }
     let path = out.join("residuals.csv");
@@ -227,6 +235,7 @@ fn summary(
             "v_inf_m_s": settings.freestream.speed(),
         },
         "iterations": r.iterations,
+        "linear_iterations": r.history.iter().map(|h| h.linear_iterations).sum::<usize>(),
         "residual_drop": r.residual_drop,
         "cells": cells,
         "threads": info.threads,

@@ -30,6 +30,8 @@ pub struct Krylov {
     perturbed: Vec<Cons>,
     base: Vec<Cons>,
     pub(super) ws: Workspace,
+    /// Arnoldi steps (preconditioned products) of the last solve.
+    pub steps: usize,
 }
 
 /// Everything one Newton step needs.
@@ -76,6 +78,7 @@ impl Krylov {
             perturbed: vec![[0.0; 5]; nc],
             base: vec![[0.0; 5]; nc],
             ws: Workspace::new(mesh),
+            steps: 0,
         }
     }
 
@@ -98,6 +101,7 @@ impl Krylov {
             .for_each(|(v, r)| *v = r.map(|x| -x));
         let beta = wdot(&self.v[0], &self.v[0]).sqrt();
         du.iter_mut().for_each(|x| *x = [0.0; 5]);
+        self.steps = 0;
         if beta == 0.0 {
             return 0.0;
         }
@@ -158,6 +162,7 @@ impl Krylov {
                     .for_each(|(v, w)| *v = w.map(|x| x / hn));
             }
         }
+        self.steps = k_used;
         // Back substitution H y = g, then ΔU = Σ z_j y_j.
         let mut y = vec![0.0f64; k_used];
         for i in (0..k_used).rev() {

@@ -36,14 +36,14 @@ pub struct NewtonStepper {
 
 /// The Eisenstat–Walker forcing term, the relative tolerance of each linear solve
 /// (SIAM J. Sci. Comput. 17 (1996) 16–32, choice 2 with γ = 0.9, α = 2):
-/// η_k = γ (‖R_k‖/‖R_{k−1}‖)², raised to γ η_{k−1}² when that exceeds 0.1 (the
-/// safeguard against a sudden over-solve), kept within [η_min, [`Self::MAX`]]. Loose
+/// η_k = γ (‖R_k‖/‖R_{k−1}‖)², kept within [η_min, [`Self::MAX`]] (their safeguard
+/// η_k ≥ γ η_{k−1}², applied only when that exceeds 0.1, cannot act below η = 0.33
+/// and so is absent). Loose
 /// while the residual falls slowly (the pseudo-transient and limiter-switching
 /// phase, where a tighter solve buys nothing), tight in the quadratic end-game.
 #[derive(Debug, Clone, Copy)]
 struct Forcing {
     prev_norm: f64,
-    prev_eta: f64,
 }
 
 impl Forcing {
@@ -55,23 +55,18 @@ impl Forcing {
     fn new() -> Self {
         Self {
             prev_norm: f64::NAN,
-            prev_eta: f64::NAN,
         }
     }
 
     /// η for a right-hand side of norm `norm`, at least `eta_min`.
     fn next(&mut self, norm: f64, eta_min: f64) -> f64 {
-        let mut eta = Self::MAX;
-        if self.prev_norm.is_finite() && self.prev_norm > 0.0 {
-            eta = Self::GAMMA * (norm / self.prev_norm).powi(2);
-            let safeguard = Self::GAMMA * self.prev_eta.powi(2);
-            if safeguard > 0.1 {
-                eta = eta.max(safeguard);
-            }
-        }
-        let eta = eta.clamp(eta_min.min(Self::MAX), Self::MAX);
-        (self.prev_norm, self.prev_eta) = (norm, eta);
-        eta
+        let eta = if self.prev_norm.is_finite() && self.prev_norm > 0.0 {
+            Self::GAMMA * (norm / self.prev_norm).powi(2)
+        } else {
+            Self::MAX
+        };
+        self.prev_norm = norm;
+        eta.clamp(eta_min.min(Self::MAX), Self::MAX)
     }
 }
 
@@ -140,5 +135,29 @@ impl Stepper for NewtonStepper {
             return Some(0);
         }
         apply_update(cx.gas, u, &self.du, cx.num.max_relative_update)
+    }
+
+    fn linear_iterations(&self) -> usize {
+        self.krylov.steps
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Forcing;
+
+    #[test]
+    fn forcing_follows_eisenstat_walker_choice_2_within_its_bounds() {
+        let mut f = Forcing::new();
+        // No history: the loosest tolerance.
+        assert_eq!(f.next(1.0, 1e-3), Forcing::MAX);
+        // ‖R‖ halves: η = 0.9 · 0.25.
+        assert!((f.next(0.5, 1e-3) - 0.225).abs() < 1e-15);
+        // ‖R‖ falls 10×: 0.9e-2.
+        assert!((f.next(5e-2, 1e-3) - 0.009).abs() < 1e-15);
+        // 100×: 0.9e-4, clamped up to η_min.
+        assert_eq!(f.next(5e-4, 1e-3), 1e-3);
+        // A rising residual cannot loosen beyond the maximum.
+        assert_eq!(f.next(1.0, 1e-3), Forcing::MAX);
     }
 }

@@ -57,6 +57,8 @@ pub struct IterationRecord {
     pub residual_drop: f64,
     pub cfl: f64,
     pub cd: f64,
+    /// Krylov steps of this iteration's linear solve (0 for LU-SGS and RK4).
+    pub linear_iterations: usize,
 }
 
 /// The converged (or last) solution with its loads and history.
@@ -219,6 +221,13 @@ pub fn solve(
         num.time_scheme
     };
     let mut cfl = Cfl::for_scheme(first_scheme, num);
+    if warm && first_scheme == TimeScheme::Newton {
+        // A warm start sits near the steady state of a nearby problem, inside
+        // Newton's basin: begin half-way (geometrically) up to the cap, 10³ for the
+        // default 10⁶ (coarse coupled run: 3 Newton iterations per warm solve,
+        // against 29 from cfl_start).
+        cfl.cfl = cfl.cap.sqrt().max(cfl.cfl);
+    }
     let mut good = GoodState::new(&u, &ws.nu_tilde);
     let mut settled = ForceSettled::new(num.cd_tolerance, num.cd_window);
     let mut phases = Phases::new(warm);
@@ -258,6 +267,7 @@ pub fn solve(
             residual_drop: drop,
             cfl: cfl.cfl,
             cd: cd.unwrap_or(f64::NAN),
+            linear_iterations: 0,
         });
         progress(&Progress {
             iteration: iterations,
@@ -289,10 +299,11 @@ pub fn solve(
             cfl: cfl.cfl,
             u_scale: pb.u_scale,
         };
-        let bad = startup
-            .as_mut()
-            .unwrap_or(&mut stepper)
-            .step(&cx, &mut u, &mut ws);
+        let active = startup.as_mut().unwrap_or(&mut stepper);
+        let bad = active.step(&cx, &mut u, &mut ws);
+        if let Some(h) = history.last_mut() {
+            h.linear_iterations = active.linear_iterations();
+        }
         if let (Some(sa), None) = (&mut sa, bad) {
             sa.step(
                 mesh,

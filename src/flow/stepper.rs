@@ -33,6 +33,11 @@ pub struct StepContext<'a> {
 /// `u` is updated in place. Returns the first cell whose update was not finite.
 pub trait Stepper {
     fn step(&mut self, cx: &StepContext, u: &mut [Cons], ws: &mut Workspace) -> Option<usize>;
+
+    /// Krylov steps of the last step's linear solve (0: no Krylov solver).
+    fn linear_iterations(&self) -> usize {
+        0
+    }
 }
 
 /// The stepper of `scheme`.
@@ -192,6 +197,10 @@ impl Stepper for GmresStepper {
             lu.solve(cx, u, ws);
         }
         apply_update(cx.gas, u, &lu.du, cx.num.max_relative_update)
+    }
+
+    fn linear_iterations(&self) -> usize {
+        self.krylov.steps
     }
 }
 
