@@ -64,7 +64,9 @@ fn flow_verb_writes_the_files_and_the_json_contract() {
         );
     }
     let res = std::fs::read_to_string(out.join("residuals.csv")).unwrap();
-    assert!(res.starts_with("iteration,residual,residual_drop,cfl,cd\n"));
+    // The shipped columns first; linear_iterations was appended later.
+    assert!(res.starts_with("iteration,residual,residual_drop,cfl,cd,linear_iterations\n"));
+    assert!(j["linear_iterations"].as_u64().is_some());
     assert_eq!(
         res.lines().count(),
         j["iterations"].as_u64().unwrap() as usize + 2

@@ -25,11 +25,11 @@ fn coarse() -> (Case, FluidMesh) {
     (case, mesh)
 }
 
-/// The case as it stands (Rusanov, second order) with the Newton–Krylov scheme
+/// The case as it stands (Rusanov, second order, the default Newton–Krylov scheme)
 /// converges the discrete equations to a residual drop of 1e-10 within 100
-/// iterations after the first-order start (issue 12; measured: 24 second-order
-/// iterations, 71 in all). The force stop is switched off so that only the residual
-/// counts.
+/// iterations after the first-order start (issue 12; measured: 61 second-order
+/// iterations, 48 of them LU-SGS before the hand-over and 13 Newton, 172 in all).
+/// The force stop is switched off so that only the residual counts.
 #[test]
 fn coarse_rod_converges_to_1e10_within_100_second_order_iterations() {
     let (mut case, mesh) = coarse();

@@ -5,7 +5,7 @@
 //! [flow]
 //! flux = "rusanov"          # rusanov (default) | slau2 | ausm+up | hllc
 //! order = 2                 # 1 | 2 (MUSCL, Venkatakrishnan limiter)
-//! time_scheme = "lu-sgs"    # lu-sgs | newton | gmres | rk4
+//! time_scheme = "newton"    # newton | lu-sgs | gmres | rk4
 //! cfl = 50.0                # CFL cap of the ramp
 //! residual_drop = 1e-6
 //! max_iterations = 1000

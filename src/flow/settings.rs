@@ -48,10 +48,10 @@ impl Freestream {
 /// Pseudo-time integrator.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
 pub enum TimeScheme {
-    /// Backward Euler, LU-SGS (matrix-free symmetric Gauss–Seidel). The default:
-    /// about 15 times cheaper per solve than Newton on the coarse rod (1e-6 in 296
-    /// cheap iterations), which is what the coupled runs need (docs/flow.md).
-    #[default]
+    /// Backward Euler, LU-SGS (matrix-free symmetric Gauss–Seidel): cheap
+    /// iterations, but at second order on the rod it converges linearly and slowly
+    /// (coarse: 1e-8 after 407 iterations; fine: 3.6e-4 after 700), so the coupled
+    /// runs' loads stay noisy (docs/flow.md).
     #[serde(rename = "lu-sgs")]
     LuSgs,
     /// Backward Euler, Jacobian-free flexible GMRES preconditioned by LU-SGS.
@@ -60,12 +60,13 @@ pub enum TimeScheme {
     /// Explicit four-stage Runge–Kutta (Jameson coefficients ¼, ⅓, ½, 1).
     #[serde(rename = "rk4")]
     Rk4,
-    /// Pseudo-transient Newton–Krylov: FGMRES on the full Jacobian (matrix-free),
-    /// preconditioned by the block ILU(0) of the assembled first-order Jacobian, with
-    /// a switched-evolution-relaxation CFL up to `newton_cfl_max`. On the coarse
-    /// paper rod (Rusanov, second order) it reaches a residual drop of 1e-10 in 71
-    /// iterations where LU-SGS stalls near 1e-5, at about 15 times LU-SGS's cost per
-    /// solve with today's sequential ILU (docs/flow.md).
+    /// Pseudo-transient Newton–Krylov (the default): GMRES on the full Jacobian
+    /// (matrix-free), preconditioned by the block ILU(0) of the assembled
+    /// first-order Jacobian, with a switched-evolution-relaxation CFL up to
+    /// `newton_cfl_max`, after an LU-SGS start-up. On the coarse paper rod (Rusanov,
+    /// second order) it reaches a residual drop of 1e-10 in 172 iterations (14 of
+    /// them Newton), and a warm coupled solve converges in 3 (docs/flow.md).
+    #[default]
     #[serde(rename = "newton")]
     Newton,
 }

@@ -14,12 +14,12 @@ use crate::resources::{
 use crate::solid::SolverKind;
 
 /// Flow solver state and work arrays per cell, bytes: Newton keeps the assembled
-/// first-order block Jacobian, its ILU factor and 30 Krylov vectors (≈ 10 kB per
-/// cell measured on the coarse and medium rod); the other schemes keep a few state
-/// arrays (≈ 2 kB per cell).
+/// first-order block Jacobian with its ILU factor in single precision and 31 Krylov
+/// vectors (peak 4.3 kB per cell measured on the coarse rod, 4.0 kB on the medium);
+/// the other schemes keep a few state arrays (≈ 2 kB per cell).
 fn flow_bytes_per_cell(scheme: TimeScheme) -> f64 {
     match scheme {
-        TimeScheme::Newton => 10e3,
+        TimeScheme::Newton => 4.5e3,
         _ => 2e3,
     }
 }
