@@ -60,21 +60,30 @@ impl Phases {
 }
 
 /// When Newton takes over from its LU-SGS start-up: in the second-order phase, once
-/// the residual has fallen to `newton_switch` × its peak in that phase. While the
+/// the residual has fallen to `newton_switch` × its peak in that phase, or after
+/// [`Self::MAX_LU_SGS`] second-order iterations if LU-SGS stalls. While the
 /// bow shock settles and the limiter switches, a Newton step lowers the coarse rod's
 /// residual by only ≈ 0.7 for the cost of ≈ 20 LU-SGS steps, which lower it by
 /// ≈ 0.93 each; Newton pays once the iteration nears its quadratic end-game.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Handover {
     peak: f64,
+    iterations: usize,
 }
 
 impl Handover {
+    /// Most second-order LU-SGS iterations (the rod presets need 48 to 76; on the
+    /// one-cell cylinder slab LU-SGS stalls near 4e-2 and never gets there).
+    pub const MAX_LU_SGS: usize = 150;
+
     /// Records the residual drop of a second-order iteration; true when Newton
     /// should take over.
     pub fn ready(&mut self, num: &Numerics, drop: f64) -> bool {
         self.peak = self.peak.max(drop);
-        num.newton_switch >= 1.0 || drop <= num.newton_switch * self.peak
+        self.iterations += 1;
+        num.newton_switch >= 1.0
+            || drop <= num.newton_switch * self.peak
+            || self.iterations > Self::MAX_LU_SGS
     }
 }
 
