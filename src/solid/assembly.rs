@@ -15,7 +15,7 @@ use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymmetricOrdering,
 };
 use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat};
-use faer::{Conj, MatMut, Side};
+use faer::{Conj, MatMut, Par, Side};
 use rayon::prelude::*;
 
 use super::element::{element_matrices, ElementMatrices};
@@ -190,6 +190,14 @@ impl<'m> SolidModel<'m> {
         });
     }
 
+    /// Y = A X column by column for a column-major block X of n-vectors.
+    pub fn matvec_block(&self, values: &[f64], x: &[f64], y: &mut [f64]) {
+        let n = self.dofs();
+        for (xc, yc) in x.chunks(n).zip(y.chunks_mut(n)) {
+            self.matvec(values, xc, yc);
+        }
+    }
+
     /// Values with the rows and columns of `fixed` DOFs zeroed; their diagonal is
     /// kept (`keep_diagonal`, for stiffness) or zeroed (for mass).
     pub fn constrained(&self, values: &[f64], fixed: &[bool], keep_diagonal: bool) -> Vec<f64> {
@@ -217,9 +225,10 @@ impl<'m> SolidModel<'m> {
         if let Some(s) = self.chol.get() {
             return Ok(s.clone());
         }
-        // METIS nested dissection of the node graph (approximate minimum degree,
-        // faer's default, filled 2-4x more on the medium and fine rod meshes).
-        let (fwd, inv) = nested_dissection(&self.pattern.nbr_ptr, &self.pattern.nbr)?;
+        // Nested dissection of the node graph (approximate minimum degree, faer's
+        // default, filled 2-4x more on the medium and fine rod meshes).
+        let (fwd, inv) =
+            nested_dissection(&self.pattern.nbr_ptr, &self.pattern.nbr, &self.mesh.nodes)?;
         let perm = PermRef::new_checked(&fwd, &inv, self.dofs());
         let sym = factorize_symbolic_cholesky(
             self.pattern.symbolic.as_ref(),
@@ -268,14 +277,21 @@ pub struct Factor {
 }
 
 impl Factor {
-    /// Overwrites `rhs` with A⁻¹ rhs.
+    /// Overwrites `rhs` with A⁻¹ rhs, `rhs` a column-major block of
+    /// `rhs.len() / n` right-hand sides: the supernodal triangular solves then
+    /// read L once for the whole block (dense level-3 kernels on each supernode).
+    /// Sequential: the 41 k supernodes of the fine preset are too small for the
+    /// threads' synchronisation (on the shared 2 cores a 12-column solve took 3.1 s
+    /// of CPU sequentially and 8.0 s on two threads).
     pub fn solve_in_place(&self, rhs: &mut [f64]) {
-        let n = rhs.len();
-        let par = faer::get_global_parallelism();
-        let mut buf = MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(1, par));
+        let n = self.symbolic.nrows();
+        assert_eq!(rhs.len() % n.max(1), 0, "a block of whole columns");
+        let k = rhs.len() / n.max(1);
+        let par = Par::Seq;
+        let mut buf = MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(k, par));
         LltRef::new(&self.symbolic, &self.l).solve_in_place_with_conj(
             Conj::No,
-            MatMut::from_column_major_slice_mut(rhs, n, 1),
+            MatMut::from_column_major_slice_mut(rhs, n, k),
             par,
             MemStack::new(&mut buf),
         );

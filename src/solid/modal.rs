@@ -20,6 +20,8 @@
 //! direct solve's to ≈ 10⁻⁹ (docs/scaling.md: LOBPCG preconditioned by one V-cycle
 //! was tried and needed several times more V-cycles).
 
+use faer::linalg::matmul::matmul;
+use faer::{Accum, Mat, MatMut, MatRef, Par};
 use nalgebra::{DMatrix, Matrix6, SymmetricEigen};
 use rayon::prelude::*;
 
@@ -31,7 +33,8 @@ use super::SolidError;
 /// A self-adjoint (in the M-inner product) operator for Lanczos.
 pub trait ModalOperator: Sync {
     fn dim(&self) -> usize;
-    /// y = Op x (fails when an inner iterative solve does not converge).
+    /// Y = Op X for a column-major block X of `x.len() / dim` vectors (fails when
+    /// an inner iterative solve does not converge).
     fn apply(&self, x: &[f64], y: &mut [f64]) -> Result<(), SolidError>;
     /// y = M x.
     fn mass(&self, x: &[f64], y: &mut [f64]);
@@ -86,41 +89,97 @@ fn random_vector(n: usize, state: &mut u64) -> Vec<f64> {
         .collect()
 }
 
-/// M-orthogonalises `w` against the basis (two classical Gram–Schmidt passes),
-/// appends it if it is not (numerically) in the span and returns its coefficients
-/// and its M-norm after orthogonalisation (0 when not appended).
-fn extend(
-    op: &dyn ModalOperator,
-    basis: &mut Vec<Vec<f64>>,
-    mbasis: &mut Vec<Vec<f64>>,
-    mut w: Vec<f64>,
-) -> (Vec<f64>, f64) {
-    let n = w.len();
-    let mut mw = vec![0.0; n];
-    op.mass(&w, &mut mw);
-    let norm0 = dot(&w, &mw).max(0.0).sqrt();
-    let mut coef = vec![0.0; basis.len()];
-    for _ in 0..2 {
-        let c: Vec<f64> = mbasis.par_iter().map(|mv| dot(mv, &w)).collect();
-        w.par_iter_mut().enumerate().for_each(|(i, wi)| {
-            *wi -= c
-                .iter()
-                .zip(basis.iter())
-                .map(|(cj, v)| cj * v[i])
-                .sum::<f64>();
-        });
-        coef.iter_mut().zip(&c).for_each(|(a, b)| *a += b);
+/// An M-orthonormal Krylov basis V and M V, stored column-major (n × len) so
+/// that its Gram–Schmidt products are dense matrix products.
+struct Basis {
+    n: usize,
+    v: Vec<f64>,
+    mv: Vec<f64>,
+}
+
+impl Basis {
+    fn new(n: usize) -> Self {
+        Self {
+            n,
+            v: Vec::new(),
+            mv: Vec::new(),
+        }
     }
-    op.mass(&w, &mut mw);
-    let beta = dot(&w, &mw).max(0.0).sqrt();
-    if beta.is_nan() || beta <= 1e-10 * norm0 {
-        return (coef, 0.0);
+
+    fn len(&self) -> usize {
+        self.v.len() / self.n
     }
-    w.iter_mut().for_each(|x| *x /= beta);
-    mw.iter_mut().for_each(|x| *x /= beta);
-    basis.push(w);
-    mbasis.push(mw);
-    (coef, beta)
+
+    /// Columns `from..to` of V or of M V as a matrix.
+    fn cols<'a>(&self, of: &'a [f64], from: usize, to: usize) -> MatRef<'a, f64> {
+        MatRef::from_column_major_slice(&of[from * self.n..to * self.n], self.n, to - from)
+    }
+
+    /// Y ← Y − V_J (M V_J)ᵀ Y for the columns J = `from..len` (one classical
+    /// Gram–Schmidt pass on the whole block: level-3 products); adds the
+    /// coefficients (rows `from..len`) to `coef`. Sequential: the threaded product
+    /// of these thin matrices spent 10× longer in synchronisation on the shared
+    /// cores (1.3 s against 0.1 s per block of 3 on the medium preset).
+    fn project(&self, y: &mut [f64], from: usize, coef: &mut Mat<f64>) {
+        let (k, b) = (self.len(), y.len() / self.n);
+        let mut c = Mat::<f64>::zeros(k - from, b);
+        let ym = MatMut::from_column_major_slice_mut(y, self.n, b);
+        matmul(
+            c.as_mut(),
+            Accum::Replace,
+            self.cols(&self.mv, from, k).transpose(),
+            ym.as_ref(),
+            1.0,
+            Par::Seq,
+        );
+        matmul(
+            ym,
+            Accum::Add,
+            self.cols(&self.v, from, k),
+            c.as_ref(),
+            -1.0,
+            Par::Seq,
+        );
+        let mut dst = coef.as_mut().subrows_mut(from, k - from);
+        dst += c;
+    }
+
+    /// M-orthogonalises the block `y` (images of consecutive basis vectors) against
+    /// the basis, two classical Gram–Schmidt passes for the old basis as a block,
+    /// then column by column against the columns appended before it; appends the
+    /// columns that are not (numerically) in the span, and returns each column's
+    /// coefficients in the basis, its M-norm after orthogonalisation at the index
+    /// of the vector it became (no entry there when it was not appended).
+    fn extend(&mut self, op: &dyn ModalOperator, mut y: Vec<f64>) -> Vec<Vec<f64>> {
+        let (n, k0, b) = (self.n, self.len(), y.len() / self.n);
+        let mut coef = Mat::<f64>::zeros(k0 + b, b);
+        for _ in 0..2 {
+            self.project(&mut y, 0, &mut coef);
+        }
+        let mut out = Vec::with_capacity(b);
+        let mut mw = vec![0.0; n];
+        for (j, w) in y.chunks_mut(n).enumerate() {
+            let mut cj = Mat::<f64>::zeros(k0 + b, 1);
+            for _ in 0..2 {
+                self.project(w, k0, &mut cj);
+            }
+            let len = self.len();
+            let mut c: Vec<f64> = (0..len).map(|i| coef[(i, j)] + cj[(i, 0)]).collect();
+            op.mass(w, &mut mw);
+            let beta = dot(w, &mw).max(0.0).sqrt();
+            // ‖w‖²_M before orthogonalisation = β² + Σ c² (M-orthonormal basis).
+            let norm0 = (beta * beta + dot(&c, &c)).sqrt();
+            if !beta.is_nan() && beta > 1e-10 * norm0 {
+                w.iter_mut().for_each(|x| *x /= beta);
+                mw.iter_mut().for_each(|x| *x /= beta);
+                self.v.extend_from_slice(w);
+                self.mv.extend_from_slice(&mw);
+                c.push(beta);
+            }
+            out.push(c);
+        }
+        out
+    }
 }
 
 /// The `opts.modes` eigenpairs of Op with the largest θ, i.e. the ω² closest to σ
@@ -145,13 +204,13 @@ pub fn shift_invert_lanczos(
             "{nev} modes requested from a {n}-DOF problem"
         )));
     }
+    let block = opts.block.max(1);
     let mut state = opts.seed;
-    let (mut v, mut mv) = (Vec::new(), Vec::new());
-    let mut y = vec![0.0; n];
-    for _ in 0..opts.block.max(1) {
-        op.apply(&random_vector(n, &mut state), &mut y)?;
-        extend(op, &mut v, &mut mv, y.clone());
-    }
+    let mut v = Basis::new(n);
+    let start: Vec<f64> = (0..block)
+        .flat_map(|_| random_vector(n, &mut state))
+        .collect();
+    v.extend(op, apply(op, &start)?);
     // h[k] = coefficients of Op v_k in the basis (column k of T, plus the new rows).
     let mut h: Vec<Vec<f64>> = Vec::new();
     let mut k = 0;
@@ -159,23 +218,21 @@ pub fn shift_invert_lanczos(
         if k == v.len() {
             // invariant subspace: continue with a fresh random direction
             let before = v.len();
-            let w = random_vector(n, &mut state);
-            op.apply(&w, &mut y)?;
-            extend(op, &mut v, &mut mv, y.clone());
+            v.extend(op, apply(op, &random_vector(n, &mut state))?);
             if v.len() == before {
                 break;
             }
         }
-        op.apply(&v[k], &mut y)?;
-        let len_before = v.len();
-        let (mut coef, beta) = extend(op, &mut v, &mut mv, y.clone());
-        if v.len() > len_before {
-            coef.resize(v.len(), 0.0);
-            coef[len_before] = beta;
+        // The band recurrence applies Op to v_k, …, v_{k+p−1}, all already in the
+        // basis: one block solve, then the images are orthogonalised in order
+        // exactly as p single steps would.
+        let end = v.len().min(k + block).min(max_basis);
+        let images = apply(op, &v.v[k * n..end * n])?;
+        for coef in v.extend(op, images) {
+            h.push(coef);
+            k += 1;
         }
-        h.push(coef);
-        k += 1;
-        if k >= nev && (k % opts.block.max(1) == 0 || k == max_basis) {
+        if k >= nev {
             if let Some(pairs) = converged(&h, k, nev, opts.tol) {
                 return Ok(ritz(&v, &pairs, sigma, k));
             }
@@ -185,6 +242,13 @@ pub fn shift_invert_lanczos(
         "Lanczos did not converge to {nev} modes within a basis of {k} vectors (tolerance {:.0e})",
         opts.tol
     )))
+}
+
+/// Op X for a column-major block X.
+fn apply(op: &dyn ModalOperator, x: &[f64]) -> Result<Vec<f64>, SolidError> {
+    let mut y = vec![0.0; x.len()];
+    op.apply(x, &mut y)?;
+    Ok(y)
 }
 
 /// Ritz pairs (θ, s) of T = H[0..k, 0..k] if the top `nev` have converged.
@@ -214,17 +278,22 @@ fn converged(h: &[Vec<f64>], k: usize, nev: usize, tol: f64) -> Option<Vec<(f64,
     Some(out)
 }
 
-fn ritz(v: &[Vec<f64>], pairs: &[(f64, Vec<f64>)], sigma: f64, basis: usize) -> Eigenpairs {
-    let n = v[0].len();
+/// Ritz vectors φ = V_k s of the converged pairs, ω² = σ + 1/θ, ascending.
+fn ritz(v: &Basis, pairs: &[(f64, Vec<f64>)], sigma: f64, basis: usize) -> Eigenpairs {
+    let s = Mat::<f64>::from_fn(basis, pairs.len(), |i, j| pairs[j].1[i]);
+    let mut phi = Mat::<f64>::zeros(v.n, pairs.len());
+    matmul(
+        phi.as_mut(),
+        Accum::Replace,
+        v.cols(&v.v, 0, basis),
+        s.as_ref(),
+        1.0,
+        Par::Seq,
+    );
     let mut modes: Vec<(f64, Vec<f64>)> = pairs
         .iter()
-        .map(|(theta, s)| {
-            let mut phi = vec![0.0; n];
-            phi.par_iter_mut().enumerate().for_each(|(i, p)| {
-                *p = s.iter().zip(v).map(|(c, vi)| c * vi[i]).sum();
-            });
-            (sigma + 1.0 / theta, phi)
-        })
+        .enumerate()
+        .map(|(j, (theta, _))| (sigma + 1.0 / theta, phi.col(j).iter().copied().collect()))
         .collect();
     modes.sort_by(|a, b| a.0.total_cmp(&b.0));
     Eigenpairs {
@@ -246,7 +315,7 @@ impl ModalOperator for ClampedOp<'_> {
         self.model.dofs()
     }
     fn apply(&self, x: &[f64], y: &mut [f64]) -> Result<(), SolidError> {
-        self.model.matvec(&self.mc, x, y);
+        self.model.matvec_block(&self.mc, x, y);
         self.solver.solve(y)
     }
     fn mass(&self, x: &[f64], y: &mut [f64]) {
@@ -286,18 +355,24 @@ impl Deflation {
         });
     }
 
-    /// y ← P S Pᵀ y, S a solve (or its approximation) with the 3-2-1-supported K_s.
+    /// Y ← P S Pᵀ Y for a column-major block Y of n-vectors, S a block solve with
+    /// the 3-2-1-supported K_s.
     fn sandwich(
         &self,
         y: &mut [f64],
+        n: usize,
         solve: impl FnOnce(&mut [f64]) -> Result<(), SolidError>,
     ) -> Result<(), SolidError> {
-        self.project(y, &self.mr, &self.r);
-        for &d in &self.support {
-            y[d] = 0.0;
+        for col in y.chunks_mut(n) {
+            self.project(col, &self.mr, &self.r);
+            for &d in &self.support {
+                col[d] = 0.0;
+            }
         }
         solve(y)?;
-        self.project(y, &self.r, &self.mr);
+        for col in y.chunks_mut(n) {
+            self.project(col, &self.r, &self.mr);
+        }
         Ok(())
     }
 }
@@ -314,8 +389,9 @@ impl ModalOperator for FreeOp<'_> {
         self.model.dofs()
     }
     fn apply(&self, x: &[f64], y: &mut [f64]) -> Result<(), SolidError> {
-        self.model.matvec(&self.model.m, x, y);
-        self.deflation.sandwich(y, |v| self.solver.solve(v))
+        self.model.matvec_block(&self.model.m, x, y);
+        self.deflation
+            .sandwich(y, self.model.dofs(), |v| self.solver.solve(v))
     }
     fn mass(&self, x: &[f64], y: &mut [f64]) {
         self.model.matvec(&self.model.m, x, y);

@@ -24,7 +24,8 @@ use crate::linalg::{pcg, Amg, AmgOptions, AmgStats, CsrMatrix};
 use crate::resources::{available_memory_bytes, estimate_solid_bytes};
 use crate::Vec3;
 
-/// Solves K_c x = b in place (b in, x out) for one constrained stiffness K_c.
+/// Solves K_c X = B in place (B in, X out) for one constrained stiffness K_c, B a
+/// column-major block of `rhs.len() / n` right-hand sides (n = the DOFs).
 pub trait KcSolver: Sync {
     fn solve(&self, rhs: &mut [f64]) -> Result<(), SolidError>;
 }
@@ -191,6 +192,14 @@ impl IterativeSolver {
 
 impl KcSolver for IterativeSolver {
     fn solve(&self, rhs: &mut [f64]) -> Result<(), SolidError> {
+        rhs.chunks_mut(self.a.nrows)
+            .try_for_each(|column| self.solve_one(column))
+    }
+}
+
+impl IterativeSolver {
+    /// One CG solve from a zero guess.
+    fn solve_one(&self, rhs: &mut [f64]) -> Result<(), SolidError> {
         let b = rhs.to_vec();
         rhs.iter_mut().for_each(|v| *v = 0.0);
         let out = pcg(
