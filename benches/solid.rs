@@ -1,7 +1,10 @@
-//! Solid FEM on the fine TET10 preset of the paper rod (12, 3, 60: ≈ 0.44 M DOFs),
-//! clamped–clamped under the quasi-steady cross-flow load of 890 N: set-up
-//! (assembly, nested-dissection ordering + symbolic, numeric Cholesky), the static
-//! solve, and six modes by shift-invert Lanczos on the same factor.
+//! Solid FEM on the paper rod, clamped–clamped under the quasi-steady cross-flow
+//! load of 890 N: set-up (assembly, nested-dissection ordering + symbolic, numeric
+//! Cholesky), the static solve, and six modes by block shift-invert Lanczos on the
+//! same factor. Preset from `AEROROD_BENCH_SOLID_PRESET` (default `fine`, 12, 3, 60:
+//! ≈ 0.44 M DOFs, whose numeric factorization alone takes 2–4 min on the shared
+//! machine, so criterion's 10 samples of it run for most of an hour: filter with
+//! `-- static_solve six_modes`, or use `medium`).
 //! Run: `cargo bench --bench solid`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -12,13 +15,14 @@ use aerorod::solid::{loads, Constraint, Isotropic, SolidModel, SolidSupport};
 
 fn bench(c: &mut Criterion) {
     let rod = Frustum::PAPER;
-    let res = RodSolidResolution::preset("fine").expect("preset");
+    let preset = std::env::var("AEROROD_BENCH_SOLID_PRESET").unwrap_or_else(|_| "fine".into());
+    let res = RodSolidResolution::preset(&preset).expect("preset coarse, medium or fine");
     let mesh = rod_solid_mesh(&rod, res).expect("mesh");
     let mat = Isotropic::new(200e9, 0.3, 7850.0).expect("steel");
     let mut f = vec![0.0; mesh.dofs()];
     loads::add_newtonian_crossflow(&mesh, &mesh.face_sets["wall"], 890.0, &mut f).expect("load");
     let support = Constraint::for_support(&mesh, SolidSupport::ClampedClamped).expect("support");
-    let mut g = c.benchmark_group(format!("solid_fine_{}k_dofs", mesh.dofs() / 1000));
+    let mut g = c.benchmark_group(format!("solid_{preset}_{}k_dofs", mesh.dofs() / 1000));
     g.sample_size(10);
     g.bench_function("assemble", |b| {
         b.iter(|| SolidModel::assemble(&mesh, mat).expect("assembly").k.len())
