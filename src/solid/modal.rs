@@ -7,6 +7,9 @@
 //! the Ritz values θ of T = Vᵀ M Op V give ω² = σ + 1/θ (Ericsson & Ruhe, Math.
 //! Comp. 35, 1980, doi:10.1090/S0025-5718-1980-0583502-2). A block start
 //! (default 3 vectors) finds the nearly repeated bending pairs of a round rod.
+//! Op is applied to a whole block of basis vectors at once, so each block costs
+//! one multi-column triangular solve (band Lanczos: Ruhe, Math. Comp. 33, 1979,
+//! pp. 680–687).
 //! The Ritz residual ‖Op y − θ y‖_M is read off the last block of T.
 //!
 //! For a free–free body the six rigid modes are deflated: Op = P (K_s)⁻¹ Pᵀ M with
