@@ -233,7 +233,21 @@ pub fn solve(
         }
         let opt = pb.options(&phases);
         residual(mesh, &pb.disc, &pb.gas, &opt, &u, &mut ws);
-        let norm = residual_norm(mesh, &ws.residual, &pb.flux_scale);
+        let mut norm = residual_norm(mesh, &ws.residual, &pb.flux_scale);
+        if let Some(sa) = &mut sa {
+            // The SA system at the same state; the norm covers all six equations.
+            norm = norm.hypot(sa.assemble(
+                mesh,
+                &pb.disc,
+                &ws.prim,
+                &ws.ghost,
+                &ws.grad,
+                &ws.viscous.mu,
+                &ws.face_lambda,
+                cfl.cfl,
+                &ws.nu_tilde,
+            ));
+        }
         if norm.is_finite() && !warm && iterations < 5 {
             reference = Some(reference.map_or(norm, |r: f64| r.max(norm)));
         }
@@ -290,18 +304,7 @@ pub fn solve(
             .unwrap_or(&mut stepper)
             .step(&cx, &mut u, &mut ws);
         if let (Some(sa), None) = (&mut sa, bad) {
-            sa.step(
-                mesh,
-                &pb.disc,
-                &ws.prim,
-                &ws.ghost,
-                &ws.grad,
-                &ws.viscous.mu,
-                &ws.face_lambda,
-                cfl.cfl,
-                num.sgs_sweeps,
-                &mut ws.nu_tilde,
-            );
+            sa.update(mesh, &pb.disc, num.sgs_sweeps, &mut ws.nu_tilde);
         }
         iterations += 1;
         phases.iterations += 1;

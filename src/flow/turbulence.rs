@@ -47,6 +47,11 @@ const CV3: f64 = 0.9;
 const CT3: f64 = 1.2;
 const CT4: f64 = 0.5;
 const CN1: f64 = 16.0;
+/// Relative change of Δν̃ in one symmetric Gauss–Seidel sweep at which the linear
+/// solve of an SA step stops.
+pub const LINEAR_TOL: f64 = 1e-2;
+/// Most symmetric Gauss–Seidel sweeps of one SA step.
+pub const MAX_SWEEPS: usize = 50;
 /// Free-stream ν̃/ν (TMR recommendation, fully turbulent).
 pub const FREESTREAM_RATIO: f64 = 3.0;
 
@@ -83,41 +88,84 @@ fn f_n(nu_tilde: f64, nu: f64) -> f64 {
     }
 }
 
-/// Source P − D (1/s · m²/s) and the diagonal linearisation ≥ 0 of −(P − D)
-/// (destruction only for ν̃ ≥ 0; exact for ν̃ < 0), for vorticity Ω (1/s),
-/// wall distance d (m) and molecular ν.
-#[inline]
-pub fn source(nt: f64, nu: f64, d: f64, omega: f64) -> (f64, f64) {
-    let d2 = d * d;
-    if nt < 0.0 {
-        let p = CB1 * (1.0 - CT3) * omega * nt;
-        let dest = -cw1() * nt * nt / d2;
-        let jac = -CB1 * (1.0 - CT3) * omega - 2.0 * cw1() * nt / d2;
-        return (p - dest, jac.max(0.0));
-    }
+/// Production P, destruction D (m²/s²) and their exact derivatives ∂P/∂ν̃,
+/// ∂D/∂ν̃ (1/s), the chain rule through χ, f_v1, f_v2, S̃, f_t2, r, g and f_w
+/// (as SU2's `CSourcePieceWise_TurbSA`; for ν̃ < 0 the SA-neg source).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct SourceTerms {
+    p: f64,
+    dp: f64,
+    d: f64,
+    dd: f64,
+}
+
+/// [`SourceTerms`] for ν̃ ≥ 0: `nt` ν̃, `nu` ν, `d2` d², `omega` Ω.
+fn positive_source(nt: f64, nu: f64, d2: f64, omega: f64) -> SourceTerms {
     let k2d2 = KAPPA * KAPPA * d2;
     let chi = nt / nu;
+    let (c3, cv13) = (chi.powi(3), CV1.powi(3));
     let f1 = fv1(chi);
-    let fv2 = 1.0 - chi / (1.0 + chi * f1);
+    let df1 = 3.0 * chi * chi * cv13 / ((c3 + cv13) * (c3 + cv13)) / nu;
+    let den = 1.0 + chi * f1;
+    let fv2 = 1.0 - chi / den;
+    let dfv2 = -(1.0 / nu - chi * chi * df1) / (den * den);
     let sbar = nt * fv2 / k2d2;
-    let st = if sbar >= -CV2 * omega {
-        omega + sbar
+    let dsbar = (fv2 + nt * dfv2) / k2d2;
+    let (st, dst) = if sbar >= -CV2 * omega {
+        (omega + sbar, dsbar)
     } else {
-        omega + omega * (CV2 * CV2 * omega + CV3 * sbar) / ((CV3 - 2.0 * CV2) * omega - sbar)
+        let num = CV2 * CV2 * omega + CV3 * sbar;
+        let m = (CV3 - 2.0 * CV2) * omega - sbar;
+        (
+            omega + omega * num / m,
+            omega * (CV3 * m + num) / (m * m) * dsbar,
+        )
     };
     let ft2 = CT3 * (-CT4 * chi * chi).exp();
-    let r = if st > 0.0 {
-        (nt / (st * k2d2)).min(10.0)
+    let dft2 = -2.0 * CT4 * chi * ft2 / nu;
+    let (r, dr) = if st > 0.0 && nt < 10.0 * st * k2d2 {
+        (nt / (st * k2d2), (1.0 - nt * dst / st) / (st * k2d2))
     } else {
-        10.0
+        (10.0, 0.0)
     };
     let g = r + CW2 * (r.powi(6) - r);
+    let dg = (1.0 + CW2 * (6.0 * r.powi(5) - 1.0)) * dr;
     let cw36 = CW3.powi(6);
-    let fw = g * ((1.0 + cw36) / (g.powi(6) + cw36)).powf(1.0 / 6.0);
-    let p = CB1 * (1.0 - ft2) * st * nt;
+    let root = ((1.0 + cw36) / (g.powi(6) + cw36)).powf(1.0 / 6.0);
+    let fw = g * root;
+    let dfw = root * cw36 / (g.powi(6) + cw36) * dg;
     let coef = cw1() * fw - CB1 * ft2 / (KAPPA * KAPPA);
-    let dest = coef * nt * nt / d2;
-    (p - dest, (2.0 * coef * nt / d2).max(0.0))
+    let dcoef = cw1() * dfw - CB1 * dft2 / (KAPPA * KAPPA);
+    SourceTerms {
+        p: CB1 * (1.0 - ft2) * st * nt,
+        dp: CB1 * ((1.0 - ft2) * (dst * nt + st) - dft2 * st * nt),
+        d: coef * nt * nt / d2,
+        dd: (dcoef * nt * nt + 2.0 * coef * nt) / d2,
+    }
+}
+
+/// [`SourceTerms`] of the model at ν̃ (`nt`), ν, wall distance d (m), Ω (1/s).
+fn source_terms(nt: f64, nu: f64, d: f64, omega: f64) -> SourceTerms {
+    let d2 = d * d;
+    if nt >= 0.0 {
+        return positive_source(nt, nu, d2, omega);
+    }
+    SourceTerms {
+        p: CB1 * (1.0 - CT3) * omega * nt,
+        dp: CB1 * (1.0 - CT3) * omega,
+        d: -cw1() * nt * nt / d2,
+        dd: -2.0 * cw1() * nt / d2,
+    }
+}
+
+/// Source P − D (1/s · m²/s) and its implicit diagonal ≥ 0: the positive-definite
+/// parts of −∂(P − D)/∂ν̃, i.e. max(∂D/∂ν̃, 0) + max(−∂P/∂ν̃, 0) (a production
+/// growing with ν̃ is left explicit, so the diagonal never loses dominance), for
+/// vorticity Ω (1/s), wall distance d (m) and molecular ν.
+#[inline]
+pub fn source(nt: f64, nu: f64, d: f64, omega: f64) -> (f64, f64) {
+    let t = source_terms(nt, nu, d, omega);
+    (t.p - t.d, t.dd.max(0.0) + (-t.dp).max(0.0))
 }
 
 /// |∇ × u| from the cell gradients of (ρ, u, v, w, p).
@@ -153,6 +201,8 @@ pub struct SaSolver {
     pub wall_distance: Vec<f64>,
     /// Free-stream ν̃ (= 3 ν∞), m²/s.
     pub nu_inf: f64,
+    /// Free-stream speed, m/s (residual scale ν̃∞ V∞).
+    speed: f64,
     res: Vec<f64>,
     diag: Vec<f64>,
     dnu: Vec<f64>,
@@ -178,7 +228,8 @@ impl SaSolver {
         }
         let fs = &settings.freestream;
         let mu_inf = settings.transport.viscosity(fs.gas.temperature(&fs.prim));
-        let sa = Self::new(mesh, d, FREESTREAM_RATIO * mu_inf / fs.prim.rho)?;
+        let nu_inf = FREESTREAM_RATIO * mu_inf / fs.prim.rho;
+        let sa = Self::new(mesh, d, nu_inf, fs.speed().max(1e-12))?;
         *nu = if start.len() == mesh.n_cells() {
             start
         } else {
@@ -187,13 +238,20 @@ impl SaSolver {
         Ok(Some(sa))
     }
 
-    /// Wall distance to every no-slip-wall patch; `nu_inf` the free-stream ν̃.
-    pub fn new(mesh: &FluidMesh, d: &Discretization, nu_inf: f64) -> Result<Self, FlowError> {
+    /// Wall distance to every no-slip-wall patch; `nu_inf` the free-stream ν̃,
+    /// `speed` the free-stream speed (m/s).
+    pub fn new(
+        mesh: &FluidMesh,
+        d: &Discretization,
+        nu_inf: f64,
+        speed: f64,
+    ) -> Result<Self, FlowError> {
         let wall_distance = wall_distance(mesh, d)?;
         let nc = mesh.n_cells();
         Ok(Self {
             wall_distance,
             nu_inf,
+            speed,
             res: vec![0.0; nc],
             diag: vec![0.0; nc],
             dnu: vec![0.0; nc],
@@ -201,12 +259,14 @@ impl SaSolver {
         })
     }
 
-    /// One implicit step of ν̃ with the mean flow `prim`, its cell gradients `grad`,
-    /// ghosts, the molecular viscosity `mu` per cell, the face spectral radii
-    /// `lam` (λ|S|, for the local time step V/Δt = Σ λ|S| / CFL) and `sweeps`
-    /// symmetric Gauss–Seidel sweeps. Returns the RMS of R_i/V_i, m²/s².
+    /// Assembles the SA residual R(ν̃) and its implicit system at the mean flow
+    /// `prim` of the last residual evaluation (its cell gradients `grad`, ghosts,
+    /// molecular viscosity `mu` per cell, face spectral radii `lam` for the local
+    /// time step V/Δt = Σ λ|S| / `cfl`). Returns the scaled RMS
+    /// √(mean_i (R_i/(ν̃∞ V∞ V_i^{2/3}))²), the SA counterpart of the mean-flow
+    /// residual norm (ν̃∞ V∞ as ρ∞ V∞ for the continuity equation).
     #[allow(clippy::too_many_arguments)]
-    pub fn step(
+    pub fn assemble(
         &mut self,
         mesh: &FluidMesh,
         d: &Discretization,
@@ -216,13 +276,11 @@ impl SaSolver {
         mu: &[f64],
         lam: &[f64],
         cfl: f64,
-        sweeps: usize,
-        nu: &mut [f64],
+        nt: &[f64],
     ) -> f64 {
         let ni = d.n_internal;
         let nu_inf = self.nu_inf;
         let kin = |c: usize| mu[c] / prim[c].rho;
-        let nt: &[f64] = nu;
         self.face.par_iter_mut().enumerate().for_each(|(f, out)| {
             let o = mesh.owner[f];
             let n = &d.normal[f];
@@ -280,15 +338,26 @@ impl SaSolver {
                 *r = acc - v * s;
                 *dg = lsum / cfl + diag + v * jac;
             });
-        let norm = (self
-            .res
-            .par_iter()
-            .zip(mesh.cell_volume.par_iter())
-            .map(|(r, v)| (r / v).powi(2))
-            .sum::<f64>()
-            / mesh.n_cells().max(1) as f64)
-            .sqrt();
-        self.sweep(mesh, d, sweeps);
+        let scale = self.nu_inf * self.speed;
+        let sum = super::reduction::sum(nt.len(), |c| {
+            (self.res[c] / (scale * mesh.cell_volume[c].powf(2.0 / 3.0))).powi(2)
+        });
+        (sum / nt.len().max(1) as f64).sqrt()
+    }
+
+    /// Solves the assembled system for Δν̃ and adds it to `nu`: symmetric
+    /// Gauss–Seidel sweeps, at least `min_sweeps`, until a sweep changes Δν̃ by
+    /// less than [`LINEAR_TOL`] of its RMS (at most [`MAX_SWEEPS`]), so that the
+    /// step is the implicit (Newton, at large CFL) step of the assembled first-order
+    /// system rather than one relaxation sweep of it. Returns the sweeps taken.
+    pub fn update(
+        &mut self,
+        mesh: &FluidMesh,
+        d: &Discretization,
+        min_sweeps: usize,
+        nu: &mut [f64],
+    ) -> usize {
+        let sweeps = self.sweep(mesh, d, min_sweeps);
         nu.par_iter_mut()
             .zip(self.dnu.par_iter())
             .for_each(|(x, dx)| {
@@ -296,14 +365,16 @@ impl SaSolver {
                     *x += dx;
                 }
             });
-        norm
+        sweeps
     }
 
-    /// Symmetric Gauss–Seidel on diag Δ_i + Σ_j a_ij Δ_j = −R_i.
-    fn sweep(&mut self, mesh: &FluidMesh, d: &Discretization, sweeps: usize) {
+    /// Symmetric Gauss–Seidel on diag Δ_i + Σ_j a_ij Δ_j = −R_i from Δ = 0 (see
+    /// [`Self::update`] for the stopping rule). Returns the sweeps taken.
+    fn sweep(&mut self, mesh: &FluidMesh, d: &Discretization, min_sweeps: usize) -> usize {
         let nc = mesh.n_cells();
         let (face, res, diag, dnu) = (&self.face, &self.res, &self.diag, &mut self.dnu);
         dnu.iter_mut().for_each(|x| *x = 0.0);
+        // Updates Δ_i and returns its change squared.
         let update = |dnu: &mut [f64], i: usize| {
             let mut o = 0.0;
             for &f in mesh.cell_faces(i) {
@@ -317,16 +388,22 @@ impl SaSolver {
                 };
                 o += face[f][k] * dnu[j];
             }
-            dnu[i] = (-res[i] - o) / diag[i];
+            let new = (-res[i] - o) / diag[i];
+            let change = new - dnu[i];
+            dnu[i] = new;
+            change * change
         };
-        for _ in 0..sweeps.max(1) {
-            for i in 0..nc {
-                update(dnu, i);
-            }
-            for i in (0..nc).rev() {
-                update(dnu, i);
+        for k in 1..=MAX_SWEEPS {
+            let mut change: f64 = (0..nc).map(|i| update(dnu, i)).sum();
+            change += (0..nc).rev().map(|i| update(dnu, i)).sum::<f64>();
+            let size: f64 = dnu.iter().map(|x| x * x).sum();
+            if k >= min_sweeps.max(1)
+                && (change <= LINEAR_TOL * LINEAR_TOL * size || change.is_nan())
+            {
+                return k;
             }
         }
+        MAX_SWEEPS
     }
 }
 
@@ -349,6 +426,41 @@ mod tests {
             ((s + diffusion) / diffusion).abs() < 1e-3,
             "P - D = {s}, diffusion {diffusion}"
         );
+    }
+
+    /// The analytic ∂P/∂ν̃ and ∂D/∂ν̃ match central differences (relative step
+    /// 1e-6) in the log layer, the viscous sublayer, the wake (r clipped at 10), the
+    /// S̃ limiter branch and for ν̃ < 0.
+    #[test]
+    fn source_derivatives_match_differences() {
+        let nu = 1.5e-5;
+        let cases = [
+            (KAPPA * 0.01, nu, 0.01, 1.0 / (KAPPA * 0.01)),
+            (2.0 * nu, nu, 1e-5, 2e4),
+            (1e-2, nu, 1e-3, 1.0),
+            (40.0 * nu, nu, 1e-4, 1e-3),
+            (-3.0 * nu, nu, 1e-3, 50.0),
+        ];
+        for (nt, nu, d, omega) in cases {
+            let t = source_terms(nt, nu, d, omega);
+            let h = 1e-6 * nt.abs();
+            let (a, b) = (
+                source_terms(nt + h, nu, d, omega),
+                source_terms(nt - h, nu, d, omega),
+            );
+            let (dp, dd) = ((a.p - b.p) / (2.0 * h), (a.d - b.d) / (2.0 * h));
+            let tol = |x: f64| 1e-5 * x.abs().max(t.p.abs().max(t.d.abs()) / nt.abs());
+            assert!(
+                (t.dp - dp).abs() < tol(dp),
+                "{nt} {d} {omega}: dP {} vs {dp}",
+                t.dp
+            );
+            assert!(
+                (t.dd - dd).abs() < tol(dd),
+                "{nt} {d} {omega}: dD {} vs {dd}",
+                t.dd
+            );
+        }
     }
 
     /// f_v1 and μ_t: zero for ν̃ ≤ 0, ρ ν̃ for χ → ∞, ½ ρ ν̃ at χ = c_v1.
