@@ -233,10 +233,15 @@ pub fn solve(
         }
         let opt = pb.options(&phases);
         residual(mesh, &pb.disc, &pb.gas, &opt, &u, &mut ws);
-        let mut norm = residual_norm(mesh, &ws.residual, &pb.flux_scale);
-        if let Some(sa) = &mut sa {
-            // The SA system at the same state; the norm covers all six equations.
-            norm = norm.hypot(sa.assemble(
+        let flow_norm = residual_norm(mesh, &ws.residual, &pb.flux_scale);
+        if flow_norm.is_finite() && !warm && iterations < 5 {
+            reference = Some(reference.map_or(flow_norm, |r: f64| r.max(flow_norm)));
+        }
+        // The SA system at the same state: the norm covers all six equations, the
+        // reference only the mean flow's (the start-up's wall-layer SA residual
+        // would otherwise set the reference).
+        let norm = sa.as_mut().map_or(flow_norm, |sa| {
+            flow_norm.hypot(sa.assemble(
                 mesh,
                 &pb.disc,
                 &ws.prim,
@@ -246,11 +251,8 @@ pub fn solve(
                 &ws.face_lambda,
                 cfl.cfl,
                 &ws.nu_tilde,
-            ));
-        }
-        if norm.is_finite() && !warm && iterations < 5 {
-            reference = Some(reference.map_or(norm, |r: f64| r.max(norm)));
-        }
+            ))
+        });
         drop = norm / reference.unwrap_or(norm).max(1e-300);
         // NaN, or finite but runaway (a state drifting to near-vacuum or a limit cycle
         // that grows): restart from the last good state.

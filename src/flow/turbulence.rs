@@ -1,8 +1,10 @@
 //! Spalart–Allmaras one-equation model, "SA-neg" form of the NASA Turbulence
 //! Modeling Resource (https://turbmodels.larc.nasa.gov/spalart.html; Allmaras,
-//! Johnson & Spalart, ICCFD7-1902, 2012), without trip terms, solved segregated:
-//! one implicit pseudo-time step of ν̃ (m²/s) per mean-flow iteration with the mean
-//! flow frozen.
+//! Johnson & Spalart, ICCFD7-1902, 2012), without trip terms, solved segregated
+//! with its own implicit block: per mean-flow iteration the SA residual and its
+//! first-order Jacobian are assembled at the state of the mean-flow residual, and
+//! after the mean-flow step one implicit (at large CFL: Newton) step of ν̃ (m²/s)
+//! is solved to a tolerance with the mean flow frozen.
 //!
 //! ∂ν̃/∂t + u·∇ν̃ = P − D + (1/σ)[∇·((ν + ν̃ f_n)∇ν̃) + c_b2 |∇ν̃|²]
 //!
@@ -20,8 +22,9 @@
 //! derivatives (ν̃_j − ν̃_i)/(d·n), so the face coefficient of cell i is
 //! k_i = (ν_f + ν̃_f f_n + c_b2 (ν̃_f − ν̃_i))/σ; walls ν̃ = 0, inflow ν̃_∞.
 //! Implicit: V/Δt (the mean flow's local time step), the convection and the
-//! diffusion (max(k, 0)) Jacobians, and the linearised destruction on the
-//! diagonal; solved by symmetric Gauss–Seidel sweeps.
+//! diffusion (max(k, 0)) Jacobians, and the positive-definite parts of the exact
+//! source derivative on the diagonal; solved by symmetric Gauss–Seidel sweeps to
+//! a relative tolerance.
 
 use rayon::prelude::*;
 
@@ -349,15 +352,15 @@ impl SaSolver {
     /// Gauss–Seidel sweeps, at least `min_sweeps`, until a sweep changes Δν̃ by
     /// less than [`LINEAR_TOL`] of its RMS (at most [`MAX_SWEEPS`]), so that the
     /// step is the implicit (Newton, at large CFL) step of the assembled first-order
-    /// system rather than one relaxation sweep of it. Returns the sweeps taken.
+    /// system rather than one relaxation sweep of it.
     pub fn update(
         &mut self,
         mesh: &FluidMesh,
         d: &Discretization,
         min_sweeps: usize,
         nu: &mut [f64],
-    ) -> usize {
-        let sweeps = self.sweep(mesh, d, min_sweeps);
+    ) {
+        self.sweep(mesh, d, min_sweeps);
         nu.par_iter_mut()
             .zip(self.dnu.par_iter())
             .for_each(|(x, dx)| {
@@ -365,12 +368,11 @@ impl SaSolver {
                     *x += dx;
                 }
             });
-        sweeps
     }
 
     /// Symmetric Gauss–Seidel on diag Δ_i + Σ_j a_ij Δ_j = −R_i from Δ = 0 (see
-    /// [`Self::update`] for the stopping rule). Returns the sweeps taken.
-    fn sweep(&mut self, mesh: &FluidMesh, d: &Discretization, min_sweeps: usize) -> usize {
+    /// [`Self::update`] for the stopping rule).
+    fn sweep(&mut self, mesh: &FluidMesh, d: &Discretization, min_sweeps: usize) {
         let nc = mesh.n_cells();
         let (face, res, diag, dnu) = (&self.face, &self.res, &self.diag, &mut self.dnu);
         dnu.iter_mut().for_each(|x| *x = 0.0);
@@ -400,10 +402,9 @@ impl SaSolver {
             if k >= min_sweeps.max(1)
                 && (change <= LINEAR_TOL * LINEAR_TOL * size || change.is_nan())
             {
-                return k;
+                return;
             }
         }
-        MAX_SWEEPS
     }
 }
 
