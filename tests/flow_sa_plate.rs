@@ -8,7 +8,7 @@ mod flow_common;
 
 use aerorod::flow::FluxScheme;
 use aerorod::flow::{
-    solve, FlowModel, FlowSettings, FlowState, ForceReference, Numerics, TimeScheme,
+    solve, FlowModel, FlowSettings, FlowState, ForceReference, Numerics, StopReason, TimeScheme,
 };
 use aerorod::Vec3;
 use flow_common::plate::{freestream, solve_logged, wall_friction, Plate};
@@ -29,7 +29,7 @@ fn plate_settings(
     let fs = freestream(0.2, 300.0, RE_PER_M);
     let numerics = Numerics {
         max_iterations,
-        // The Newton preconditioner has no viscous terms yet: the plates keep LU-SGS.
+        // LU-SGS as measured in docs/viscous.md (Newton: `sa_plate_newton_converges`).
         time_scheme: TimeScheme::LuSgs,
         // SLAU2, as these plates always ran: the solver's default numerics were
         // SLAU2 until they were tied to the documented Rusanov default, which is far
@@ -118,6 +118,26 @@ fn plate(n: usize) -> Plate {
 fn sa_plate_coarse_matches_tmr() {
     let (cf, _, _, _) = cf_at_097(&plate(48), 1e-7, 20000);
     assert!((cf / CF_TMR - 1.0).abs() < 0.05, "C_f(0.97) = {cf}");
+}
+
+/// Newton with SA's own implicit block on a small plate (30 × 24 cells, y⁺ ≈ 2):
+/// the six-equation residual (mean flow and SA) falls by 1e-6 within the budget
+/// (measured: 309 iterations, 200 of them the LU-SGS start-up). Not 1e-8: on this
+/// plate the mean flow's Newton iteration (laminar alike) stalls near 3e-7 with
+/// SA converged.
+#[test]
+fn sa_plate_newton_converges() {
+    let plate = plate(24);
+    let mesh = plate.mesh();
+    let mut s = plate_settings(&plate, FlowModel::RansSa, 1e-6, 400);
+    s.numerics.time_scheme = TimeScheme::Newton;
+    let r = solve_logged(&mesh, &s, 50);
+    assert_eq!(
+        r.stop,
+        StopReason::ResidualDrop,
+        "drop {:.2e}",
+        r.residual_drop
+    );
 }
 
 /// Grid trend on n = 48, 64, 96 (≈ 8 min); the finest within 3 % of the TMR value.
