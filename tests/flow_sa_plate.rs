@@ -122,14 +122,15 @@ fn sa_plate_coarse_matches_tmr() {
 
 /// Newton with SA's own implicit block on a small plate (30 × 24 cells, y⁺ ≈ 2):
 /// the six-equation residual (mean flow and SA) falls by 1e-6 within the budget
-/// (measured: 309 iterations, 200 of them the LU-SGS start-up). Not 1e-8: on this
+/// (measured: 423 iterations: the 200 of the first-order LU-SGS start-up, 150
+/// second-order LU-SGS ones until the hand-over budget, 73 Newton). Not 1e-8: on this
 /// plate the mean flow's Newton iteration (laminar alike) stalls near 3e-7 with
 /// SA converged.
 #[test]
 fn sa_plate_newton_converges() {
     let plate = plate(24);
     let mesh = plate.mesh();
-    let mut s = plate_settings(&plate, FlowModel::RansSa, 1e-6, 400);
+    let mut s = plate_settings(&plate, FlowModel::RansSa, 1e-6, 500);
     s.numerics.time_scheme = TimeScheme::Newton;
     let r = solve_logged(&mesh, &s, 50);
     assert_eq!(
