@@ -122,6 +122,18 @@ impl Cfl {
         Self::new(start, cap, scheme == TimeScheme::Newton)
     }
 
+    /// The CFL of a solve's first iteration. A warm Newton start sits near the
+    /// steady state of a nearby problem, inside Newton's basin: it begins half-way
+    /// (geometrically) up to the cap, 10³ for the default 10⁶ (coarse coupled run:
+    /// 3 Newton iterations per warm solve, against 29 from `cfl_start`).
+    pub fn for_start(scheme: TimeScheme, num: &Numerics, warm: bool) -> Self {
+        let mut cfl = Self::for_scheme(scheme, num);
+        if warm && scheme == TimeScheme::Newton {
+            cfl.cfl = cfl.cap.sqrt().max(cfl.cfl);
+        }
+        cfl
+    }
+
     /// Hands the iteration to `scheme`'s CFL range and law, keeping the CFL reached
     /// and the retries spent (each has halved the cap).
     pub fn switch_scheme(&mut self, scheme: TimeScheme, num: &Numerics) {

@@ -10,7 +10,7 @@
 use rayon::prelude::*;
 
 use super::gas::Cons;
-use super::jacobian::{BlockMatrix, StoredBlock};
+use super::jacobian::{BlockMatrix, StoredBlock, Vec5};
 
 /// Row parts of the factorisation. Fixed (not the thread count), so that the
 /// iterates do not depend on the machine; the built-in meshes number their cells
@@ -168,9 +168,7 @@ impl Part<'_> {
             for k in lu.diag[i] + 1..self.inside[i].1 {
                 sub_product(&mut acc, &val[k], &z[lu.col[k] - r0]);
             }
-            let mut out = [0.0; 5];
-            sub_product(&mut out, &inv_diag[i], &acc);
-            z[i - r0] = out.map(|x| -x);
+            z[i - r0] = (inv_diag[i].cast::<f64>() * Vec5::from(acc)).into();
         }
     }
 }

@@ -220,14 +220,7 @@ pub fn solve(
     } else {
         num.time_scheme
     };
-    let mut cfl = Cfl::for_scheme(first_scheme, num);
-    if warm && first_scheme == TimeScheme::Newton {
-        // A warm start sits near the steady state of a nearby problem, inside
-        // Newton's basin: begin half-way (geometrically) up to the cap, 10³ for the
-        // default 10⁶ (coarse coupled run: 3 Newton iterations per warm solve,
-        // against 29 from cfl_start).
-        cfl.cfl = cfl.cap.sqrt().max(cfl.cfl);
-    }
+    let mut cfl = Cfl::for_start(first_scheme, num, warm);
     let mut good = GoodState::new(&u, &ws.nu_tilde);
     let mut settled = ForceSettled::new(num.cd_tolerance, num.cd_window);
     let mut phases = Phases::new(warm);
