@@ -16,6 +16,7 @@ use aerorod::flow::{solve, FlowState, StopReason, TimeScheme};
 use aerorod::mesh::{rod_fluid_mesh, FluidMesh};
 use aerorod::problem::flow::flow_settings;
 use aerorod::problem::patches::PatchTable;
+use aerorod::problem::FlowProblem;
 
 fn coarse() -> (Case, FluidMesh) {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/profiled-rod");
@@ -29,7 +30,8 @@ fn coarse() -> (Case, FluidMesh) {
 /// converges the discrete equations to a residual drop of 1e-10 within 100
 /// iterations after the first-order start (issue 12; measured: 61 second-order
 /// iterations, 48 of them LU-SGS before the hand-over and 13 Newton, 172 in all).
-/// The force stop is switched off so that only the residual counts.
+/// The force stop is switched off so that only the residual counts. Then the
+/// grid-sequenced start of the same case.
 #[test]
 fn coarse_rod_converges_to_1e10_within_100_second_order_iterations() {
     let (mut case, mesh) = coarse();
@@ -62,6 +64,32 @@ fn coarse_rod_converges_to_1e10_within_100_second_order_iterations() {
     assert_eq!(r.stop, StopReason::ResidualDrop);
     assert!(r.residual_drop <= 1e-10);
     assert!(r.iterations - start <= 100);
+
+    // The same case from a grid-sequenced start (what `aerorod flow` does): the
+    // coarse rod starts from the solution on its 3 780-cell parent mesh and, being a
+    // residual drop of 1e-10 from the same unique discrete solution, must land on
+    // the same C_D (cold and sequenced differ by 1e-11 measured; 1e-8 leaves room
+    // for the 1e-10 stopping residual). Measured: 53 iterations, against 172 cold.
+    case.spec.mesh.preset = MeshPreset::Coarse;
+    let problem = FlowProblem::new(&case).expect("flow problem");
+    let (seq, levels) = problem
+        .solve_cold(&case, &mut |_| {})
+        .expect("sequenced flow");
+    let cd =
+        |r: &aerorod::flow::FlowResult| r.forces.as_ref().map_or(f64::NAN, |f| f.coefficients.CD);
+    eprintln!(
+        "rod coarse, grid-sequenced: {} iterations after {:?}, drop {:.2e}, CD {:.12} (cold {:.12})",
+        seq.iterations,
+        levels,
+        seq.residual_drop,
+        cd(&seq),
+        cd(&r)
+    );
+    assert_eq!(levels.len(), 1);
+    assert_eq!(levels[0].cells * 8, mesh.n_cells());
+    assert_eq!(seq.stop, StopReason::ResidualDrop);
+    assert!(seq.iterations <= 100);
+    assert!((cd(&seq) - cd(&r)).abs() < 1e-8);
 }
 
 #[test]

@@ -126,6 +126,7 @@ fn a_checkpoint_of_another_case_is_refused_naming_the_change() {
             cons: vec![[1.0, 0.0, 0.0, 0.0, 2.5e5]; 100],
             reference_residual: Some(1.0),
             nu_tilde: vec![],
+            carried: false,
         },
         wall_displacement: vec![aerorod::Vec3::zeros(); 4],
         mesh_displacement: vec![],
@@ -168,6 +169,7 @@ fn the_mesh_displacement_is_checkpointed_and_optional() {
             cons: vec![[1.0, 0.0, 0.0, 0.0, 2.5e5]; 10],
             reference_residual: Some(1.0),
             nu_tilde: vec![],
+            carried: false,
         },
         wall_displacement: vec![Vec3::new(0.0, 0.0, 1e-5); 4],
         mesh_displacement: nodal.clone(),
@@ -341,6 +343,7 @@ fn a_flow_checkpoint_round_trips_and_guards_its_case() {
         cons: vec![[1.2, 3.0, 0.0, 400.0, 2.5e5]; 7],
         reference_residual: Some(0.25),
         nu_tilde: vec![],
+        carried: false,
     };
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("flow_checkpoint.bin");

@@ -12,6 +12,7 @@
 //! # threads = 2             # default: all cores
 //! model = "euler"           # euler | laminar | rans-sa (rod walls become no-slip)
 //! # wall_temperature = 300  # K, no-slip walls (default: adiabatic)
+//! grid_sequencing = true    # built-in mesh: start from the solutions on its coarser family members
 //! ```
 
 use serde::{Deserialize, Serialize};
@@ -76,6 +77,10 @@ pub struct FlowSpec {
     pub model: FlowModel,
     /// Temperature of the no-slip walls, K (absent: adiabatic walls).
     pub wall_temperature: Option<f64>,
+    /// Grid sequencing of a cold start on the built-in mesh: solve on the coarser
+    /// meshes of its family first and start from their solution
+    /// ([`crate::problem::FlowProblem::solve_cold`]).
+    pub grid_sequencing: bool,
 }
 
 impl Default for FlowSpec {
@@ -111,6 +116,7 @@ impl Default for FlowSpec {
             sectional_bins: 49,
             model: FlowModel::Euler,
             wall_temperature: None,
+            grid_sequencing: true,
         }
     }
 }

@@ -24,18 +24,20 @@ pub struct FlowArgs {
 }
 
 const CHECKPOINT: &str = "flow_checkpoint.bin";
+/// Iterations between progress lines when the output is not a terminal.
+const LOG_EVERY: usize = 10;
 
 pub fn run(args: &FlowArgs) -> Result<()> {
     let (case, out) = args.case.load_with_out()?;
     let problem = FlowProblem::new(&case)?;
     let fingerprint = resume::fingerprint(&case.spec, problem.mesh().n_cells(), 0);
-    let start = if args.resume {
+    let resumed = if args.resume {
         let path = out.join(CHECKPOINT);
         let s = resume::flow_state_from(&path, &fingerprint, problem.mesh().n_cells())?;
         emit(&format!("resuming from {}\n", shown(&path)))?;
-        s
+        Some(s)
     } else {
-        problem.initial_state()
+        None
     };
     let (mesh, settings, fluid) = (problem.mesh(), &problem.settings, &problem.fluid);
     let (pool, threads) = thread_pool(&case)?;
@@ -55,34 +57,57 @@ pub fn run(args: &FlowArgs) -> Result<()> {
         ProgressStyle::with_template("{bar:30} {pos}/{len} {msg} [{elapsed_precise}]")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let result = pool.install(|| {
-        problem.solve(start, &mut |p| {
-            bar.set_position(p.iteration as u64);
-            bar.set_message(format!(
-                "residual {:.2e}  C_D {}  CFL {:.1}{}",
-                p.residual_drop,
-                p.cd.map_or("-".into(), |c| format!("{c:.5}")),
-                p.cfl,
-                if p.second_order { "" } else { " (1st order)" }
-            ));
-        })
+    let mut on_progress = |p: &aerorod::flow::Progress| {
+        bar.set_position(p.iteration as u64);
+        let level = if p.cells == mesh.n_cells() {
+            String::new()
+        } else {
+            format!(" (grid sequencing: {} cells)", p.cells)
+        };
+        let line = format!(
+            "residual {:.2e}  C_D {}  CFL {:.1}{}{level}",
+            p.residual_drop,
+            p.cd.map_or("-".into(), |c| format!("{c:.5}")),
+            p.cfl,
+            if p.second_order { "" } else { " (1st order)" }
+        );
+        // Without a terminal (a log file) the bar is hidden: a line every 10 iterations.
+        if bar.is_hidden() && p.iteration % LOG_EVERY == 0 {
+            eprintln!("  iteration {}: {line}", p.iteration);
+        }
+        bar.set_message(line);
+    };
+    let solved = pool.install(|| match resumed {
+        Some(state) => problem
+            .solve(state, &mut on_progress)
+            .map(|r| (r, Vec::new())),
+        None => problem.solve_cold(&case, &mut on_progress),
     });
     bar.finish_and_clear();
-    let result = result?;
+    let (result, levels) = solved?;
+    let mut t = String::new();
+    for l in &levels {
+        t += &format!(
+            "  grid sequencing: {} cells, {} iterations, residual drop {:.2e}, {:.1} s\n",
+            l.cells, l.iterations, l.residual_drop, l.wall_time_s
+        );
+    }
+    let sequencing_s: f64 = levels.iter().map(|l| l.wall_time_s).sum();
     let info = RunInfo {
         threads,
         mesh_source: fluid.source.clone(),
+        levels,
     };
     let mut written = write_all(&out, mesh, settings, &result, &info)?;
     let path = out.join(CHECKPOINT);
     write_checkpoint(&path, &resume::flow_checkpoint(&result.state, fingerprint))?;
     written.push(path);
-    let mut t = format!(
+    t += &format!(
         "  {} iterations ({}), residual drop {:.2e}, {:.1} s, {:.3} us/cell/iteration\n",
         result.iterations,
         result.stop.name(),
         result.residual_drop,
-        result.wall_time_s,
+        result.wall_time_s + sequencing_s,
         result.wall_time_s * 1e6 / (mesh.n_cells() * result.iterations.max(1)) as f64
     );
     if let Some(f) = &result.forces {

@@ -10,12 +10,15 @@ use aerorod::flow::{FlowResult, FlowSettings, Forces};
 use aerorod::io::csv::CsvTable;
 use aerorod::io::vtu::{write_vtu, Field, VtuGrid};
 use aerorod::mesh::FluidMesh;
+use aerorod::problem::flow::SequenceLevel;
 use aerorod::Vec3;
 
 /// Run facts that the result does not carry.
 pub struct RunInfo {
     pub threads: usize,
     pub mesh_source: String,
+    /// The coarser meshes of a grid-sequenced start (empty: none).
+    pub levels: Vec<SequenceLevel>,
 }
 
 /// Writes every output file into `out`; returns the paths written.
@@ -203,6 +206,7 @@ fn summary(
         .map_or((nan, nan), |f| (f.area, f.length));
     let cells = mesh.n_cells();
     let per = r.wall_time_s * 1e6 / (cells.max(1) * r.iterations.max(1)) as f64;
+    let sequencing_s: f64 = info.levels.iter().map(|l| l.wall_time_s).sum();
     let n = &settings.numerics;
     let coefficients_of = |f: &Forces| {
         let c = &f.coefficients;
@@ -239,8 +243,9 @@ fn summary(
         "residual_drop": r.residual_drop,
         "cells": cells,
         "threads": info.threads,
-        "wall_time_s": r.wall_time_s,
+        "wall_time_s": r.wall_time_s + sequencing_s,
         "us_per_cell_iteration": per,
+        "grid_sequencing": {"levels": info.levels, "wall_time_s": sequencing_s},
         "stop_reason": r.stop.name(),
         "converged": r.stop != aerorod::flow::StopReason::MaxIterations,
         "retries": r.retries,

@@ -155,7 +155,21 @@ fn write_iteration(
 /// another case). `None` when the checkpointed run has nothing left to do.
 fn start_state(problem: &CoupledProblem, out: &Path, resume: bool) -> Result<Option<FsiState>> {
     if !resume {
-        return Ok(Some(problem.fresh_state()));
+        let bar = spinner("grid sequencing: the flow on the coarser meshes");
+        let (state, levels) = problem.sequenced_state(&mut |p| {
+            bar.set_message(format!(
+                "grid sequencing: the flow on {} cells, iteration {}, residual {:.2e}",
+                p.cells, p.iteration, p.residual_drop
+            ))
+        })?;
+        bar.finish_and_clear();
+        for l in &levels {
+            emit(&format!(
+                "grid sequencing: {} cells, {} iterations, residual drop {:.2e}, {:.1} s\n",
+                l.cells, l.iterations, l.residual_drop, l.wall_time_s
+            ))?;
+        }
+        return Ok(Some(state));
     }
     let path = out.join(CHECKPOINT);
     let s = problem

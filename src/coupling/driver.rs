@@ -330,7 +330,7 @@ pub fn run(
         }
         let motion_time = t_start.elapsed().as_secs_f64();
         let mut settings = flow_settings.clone();
-        if state.flow.reference_residual.is_some() {
+        if state.flow.reference_residual.is_some() && !state.flow.carried {
             settings.numerics.max_iterations = config.flow_iterations;
         }
         let t_flow = Instant::now();

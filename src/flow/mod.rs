@@ -51,7 +51,7 @@ pub use gas::{Cons, Gas, Prim};
 pub use residual::{residual, ResidualOptions, Workspace};
 pub use settings::{FlowSettings, Freestream, Numerics, TimeScheme};
 pub use state::FlowState;
-pub use steady::{solve, FlowResult, IterationRecord, Progress, StopReason};
+pub use steady::{reference_residual, solve, FlowResult, IterationRecord, Progress, StopReason};
 pub use viscous::{FlowModel, Transport};
 
 /// Errors of the flow solver.

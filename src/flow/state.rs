@@ -14,6 +14,10 @@ pub struct FlowState {
     pub reference_residual: Option<f64>,
     /// Spalart–Allmaras ν̃ per cell, m²/s (empty: free-stream start, or no model).
     pub nu_tilde: Vec<f64>,
+    /// Carried from a coarser grid's solution (grid sequencing): the solve skips the
+    /// first-order start-up but keeps the LU-SGS hand-over; `reference_residual`
+    /// then holds the cold-start reference of this mesh.
+    pub carried: bool,
 }
 
 impl FlowState {
@@ -23,6 +27,7 @@ impl FlowState {
             cons: vec![fs.gas.to_cons(&fs.prim); mesh.n_cells()],
             reference_residual: None,
             nu_tilde: Vec::new(),
+            carried: false,
         }
     }
 

@@ -29,6 +29,8 @@ pub struct Progress {
     pub cd: Option<f64>,
     pub second_order: bool,
     pub max_iterations: usize,
+    /// Cells of the mesh being solved (a grid-sequenced solve passes through coarser ones).
+    pub cells: usize,
 }
 
 /// Why the iteration stopped.
@@ -189,12 +191,60 @@ impl<'a> Problem<'a> {
     }
 }
 
+/// How a solve starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Start {
+    /// From a safe initial state: the first-order start-up phases, the LU-SGS
+    /// hand-over, the reference residual taken from the first iterations.
+    Cold,
+    /// From a converged nearby state (a restart, a coupling iteration): its
+    /// reference is kept, so a converged state stops at once; no start-up.
+    Warm,
+    /// From a coarser grid's solution carried to this mesh (grid sequencing): the
+    /// shock already stands, so the first-order phases are skipped, but the LU-SGS
+    /// hand-over is kept; the reference is given ([`reference_residual`]) or,
+    /// if not, taken as in a cold start.
+    Prolonged,
+}
+
 /// Marches `state` on `mesh` to a steady state. `progress` is called once per
 /// iteration. Warm start: pass the previous result's state (its reference residual
-/// is kept, so a converged state stops at once).
+/// is kept, so a converged state stops at once). A state `carried` from a coarser
+/// grid starts at second order.
 pub fn solve(
     mesh: &FluidMesh,
     state: FlowState,
+    settings: &FlowSettings,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<FlowResult, FlowError> {
+    let start = match (state.carried, state.reference_residual) {
+        (true, _) => Start::Prolonged,
+        (false, Some(_)) => Start::Warm,
+        (false, None) => Start::Cold,
+    };
+    march(mesh, state, start, settings, progress)
+}
+
+/// The residual norm of a cold start's first iteration at `state` (first-order
+/// Rusanov, the mean flow's equations): what a cold solve from `state` measures its
+/// residual drop against, so that drops of cold and sequenced solves compare.
+pub fn reference_residual(
+    mesh: &FluidMesh,
+    state: &FlowState,
+    settings: &FlowSettings,
+) -> Result<f64, FlowError> {
+    check_state(mesh, &settings.freestream.gas, state)?;
+    let pb = Problem::new(mesh, settings)?;
+    let mut ws = Workspace::new(mesh);
+    let opt = pb.options(&Phases::new(false));
+    residual(mesh, &pb.disc, &pb.gas, &opt, &state.cons, &mut ws);
+    Ok(residual_norm(mesh, &ws.residual, &pb.flux_scale))
+}
+
+fn march(
+    mesh: &FluidMesh,
+    state: FlowState,
+    start: Start,
     settings: &FlowSettings,
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<FlowResult, FlowError> {
@@ -206,7 +256,8 @@ pub fn solve(
     let mut sa = SaSolver::for_model(mesh, &pb.disc, settings, state.nu_tilde, &mut ws.nu_tilde)?;
     let mut u = state.cons;
     let mut reference = state.reference_residual;
-    let warm = reference.is_some();
+    let measure_reference = reference.is_none();
+    let warm = start == Start::Warm;
     let mut stepper = stepper::for_scheme(num.time_scheme, mesh, &pb.disc, num);
     // Newton marches the first-order start-up and the second-order transient with
     // LU-SGS: while the bow shock forms and settles, the update limit and the limiter,
@@ -223,7 +274,7 @@ pub fn solve(
     let mut cfl = Cfl::for_start(first_scheme, num, warm);
     let mut good = GoodState::new(&u, &ws.nu_tilde);
     let mut settled = ForceSettled::new(num.cd_tolerance, num.cd_window);
-    let mut phases = Phases::new(warm);
+    let mut phases = Phases::new(start != Start::Cold);
     let (mut history, mut forces, mut split) = (Vec::new(), None, None);
     let (mut stop, mut drop, mut iterations) = (StopReason::MaxIterations, f64::NAN, 0);
     while iterations < num.max_iterations {
@@ -235,7 +286,7 @@ pub fn solve(
         let opt = pb.options(&phases);
         residual(mesh, &pb.disc, &pb.gas, &opt, &u, &mut ws);
         let flow_norm = residual_norm(mesh, &ws.residual, &pb.flux_scale);
-        if flow_norm.is_finite() && !warm && iterations < 5 {
+        if flow_norm.is_finite() && measure_reference && iterations < 5 {
             reference = Some(reference.map_or(flow_norm, |r: f64| r.max(flow_norm)));
         }
         // The SA system at the same state: the norm covers all six equations, the
@@ -285,6 +336,7 @@ pub fn solve(
             cd,
             second_order: opt.second_order,
             max_iterations: num.max_iterations,
+            cells: mesh.n_cells(),
         });
         if phases.is_final() {
             if drop <= num.residual_drop {
@@ -339,6 +391,7 @@ pub fn solve(
             cons: u,
             reference_residual: reference,
             nu_tilde: ws.nu_tilde,
+            carried: false,
         },
         forces,
         iterations,

@@ -9,6 +9,7 @@ pub mod rod_fluid;
 pub mod rod_solid;
 pub mod solid;
 pub mod structured;
+pub mod transfer;
 pub mod wall_distance;
 
 pub use cell::CellKind;

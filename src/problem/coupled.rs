@@ -7,7 +7,7 @@ use std::time::Instant;
 use serde_json::{json, Value};
 
 use super::beam::beam_support;
-use super::flow::FlowProblem;
+use super::flow::{FlowProblem, SequenceLevel};
 use super::structure::{SolidSource, StructureSetup};
 use super::{resume, ProblemError};
 use crate::beam::cross_check::{binned_load, converged_deflection, CrossCheck, Refinement};
@@ -111,6 +111,24 @@ impl<'s> CoupledProblem<'s> {
             history: vec![],
             converged: false,
         }
+    }
+
+    /// [`Self::fresh_state`] with the flow grid-sequenced: solved on the coarser
+    /// meshes of the built-in family and carried to this one
+    /// ([`FlowProblem::sequenced_start`]), so that the first coupling iteration's
+    /// flow solve starts at second order with the shock in place.
+    pub fn sequenced_state(
+        &self,
+        progress: &mut dyn FnMut(&Progress),
+    ) -> Result<(FsiState, Vec<SequenceLevel>), ProblemError> {
+        let (flow, levels) = self.flow.sequenced_start(&self.case, progress)?;
+        Ok((
+            FsiState {
+                flow,
+                ..self.fresh_state()
+            },
+            levels,
+        ))
     }
 
     /// What a checkpoint of this run must match to be resumed.

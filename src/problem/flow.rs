@@ -6,8 +6,24 @@ use super::ProblemError;
 use crate::case::{Case, CaseFluidMesh, CaseSpec};
 use crate::flow::forces::sectional_bins;
 use crate::flow::{self, FlowResult, FlowSettings, FlowState, ForceReference, Progress, Transport};
-use crate::mesh::FluidMesh;
+use crate::mesh::{rod_fluid_mesh, transfer, FluidMesh};
 use crate::Vec3;
+
+/// A coarser mesh a grid-sequenced cold start passed through (`flow.json`
+/// `grid_sequencing`).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct SequenceLevel {
+    pub cells: usize,
+    pub iterations: usize,
+    pub residual_drop: f64,
+    pub wall_time_s: f64,
+}
+
+/// Residual drop a coarser level of a grid-sequenced start is solved to (unless
+/// the case asks for less): its solution only has to place the shock and the
+/// expansion within a coarse cell, and its discretisation error (a few per cent of
+/// C_D, docs/flow.md) is far above what a tighter solve would remove.
+const LEVEL_RESIDUAL_DROP: f64 = 1e-4;
 
 /// The fluid side of a case, ready to solve.
 #[derive(Debug, Clone)]
@@ -50,6 +66,95 @@ impl FlowProblem {
     /// The safe impulsive start: free stream, gas at rest in the body's shadow.
     pub fn initial_state(&self) -> FlowState {
         FlowState::impulsive(self.mesh(), &self.settings.freestream, self.patches.wall())
+    }
+
+    /// The coarser problems of the built-in mesh family that a cold start is
+    /// sequenced through, coarsest first: every count halved ([`crate::mesh::RodFluidParams::coarsened`])
+    /// while the halved mesh is still valid (the coarse preset gives one level,
+    /// medium two, fine three). None for a read mesh or `[flow] grid_sequencing = false`.
+    pub fn coarser_levels(&self, case: &Case) -> Result<Vec<FlowProblem>, ProblemError> {
+        let Some(mut params) = self.fluid.params.filter(|_| case.spec.flow.grid_sequencing) else {
+            return Ok(Vec::new());
+        };
+        let rod = case.spec.rod.frustum();
+        let mut levels = Vec::new();
+        while let Some(coarse) = params.coarsened(&rod) {
+            let mesh = rod_fluid_mesh(&rod, &coarse).map_err(crate::case::CaseMeshError::from)?;
+            let fluid = CaseFluidMesh {
+                source: format!("{} / {}", self.fluid.source, 1 << (levels.len() + 1)),
+                mesh,
+                params: Some(coarse),
+            };
+            let mut level = Self::on_mesh(case, fluid)?;
+            let num = &mut level.settings.numerics;
+            num.residual_drop = num.residual_drop.max(LEVEL_RESIDUAL_DROP);
+            levels.push(level);
+            params = coarse;
+        }
+        levels.reverse();
+        Ok(levels)
+    }
+
+    /// A cold solve, from [`Self::sequenced_start`]. Returns the result on this
+    /// mesh and the coarser levels' summaries.
+    pub fn solve_cold(
+        &self,
+        case: &Case,
+        progress: &mut dyn FnMut(&Progress),
+    ) -> Result<(FlowResult, Vec<SequenceLevel>), ProblemError> {
+        let (start, levels) = self.sequenced_start(case, progress)?;
+        Ok((self.solve(start, progress)?, levels))
+    }
+
+    /// The start of a cold solve: [`Self::initial_state`], or, grid-sequenced, the
+    /// solution of [`Self::coarser_levels`] carried to this mesh. Each level starts
+    /// from the last one's solution carried cell to cell ([`transfer`]) and skips
+    /// the first-order start-up; each measures its residual drop against its own
+    /// cold-start reference ([`flow::reference_residual`]).
+    pub fn sequenced_start(
+        &self,
+        case: &Case,
+        progress: &mut dyn FnMut(&Progress),
+    ) -> Result<(FlowState, Vec<SequenceLevel>), ProblemError> {
+        let levels = self.coarser_levels(case)?;
+        let mut summaries = Vec::new();
+        let mut carried: Option<(&FluidMesh, FlowState)> = None;
+        for level in &levels {
+            let start = level.start_from(carried.take())?;
+            let result = level.solve(start, progress)?;
+            summaries.push(SequenceLevel {
+                cells: level.mesh().n_cells(),
+                iterations: result.iterations,
+                residual_drop: result.residual_drop,
+                wall_time_s: result.wall_time_s,
+            });
+            carried = Some((level.mesh(), result.state));
+        }
+        Ok((self.start_from(carried)?, summaries))
+    }
+
+    /// [`Self::initial_state`], or `carried`, a solution on a coarser mesh, carried
+    /// to this one with this mesh's cold-start reference residual.
+    fn start_from(
+        &self,
+        carried: Option<(&FluidMesh, FlowState)>,
+    ) -> Result<FlowState, ProblemError> {
+        let Some((from, state)) = carried else {
+            return Ok(self.initial_state());
+        };
+        let map = transfer::nearest_cells(from, self.mesh());
+        let reference =
+            flow::reference_residual(self.mesh(), &self.initial_state(), &self.settings)?;
+        Ok(FlowState {
+            cons: transfer::inject(&state.cons, &map),
+            reference_residual: Some(reference),
+            nu_tilde: if state.nu_tilde.is_empty() {
+                Vec::new()
+            } else {
+                transfer::inject(&state.nu_tilde, &map)
+            },
+            carried: true,
+        })
     }
 
     /// Marches `state` (e.g. [`Self::initial_state`] or a checkpoint) to a steady state.

@@ -218,6 +218,7 @@ fn flow_state(c: &Checkpoint, path: &str, cells: usize) -> Result<FlowState, Res
             .filter(|v| v.len() == cells)
             .cloned()
             .unwrap_or_default(),
+        carried: false,
     })
 }
 

@@ -190,6 +190,35 @@ impl RodFluidParams {
         }
         Ok(())
     }
+
+    /// The next coarser mesh of the same family, for a grid-sequenced start: every
+    /// count halved, the first-layer height and end spacing doubled (the inverse of
+    /// one preset step). `None` when a count does not halve into a valid mesh.
+    pub fn coarsened(&self, rod: &Frustum) -> Option<Self> {
+        let counts = [
+            self.circumferential_cells,
+            self.radial_cells,
+            self.inner_radial_cells,
+            self.axial_cells,
+            self.upstream_cells,
+            self.downstream_cells,
+        ];
+        if counts.iter().any(|n| n % 2 != 0) {
+            return None;
+        }
+        let coarse = Self {
+            circumferential_cells: self.circumferential_cells / 2,
+            radial_cells: self.radial_cells / 2,
+            inner_radial_cells: self.inner_radial_cells / 2,
+            axial_cells: self.axial_cells / 2,
+            upstream_cells: self.upstream_cells / 2,
+            downstream_cells: self.downstream_cells / 2,
+            first_layer_height: 2.0 * self.first_layer_height,
+            end_spacing: 2.0 * self.end_spacing,
+            ..*self
+        };
+        coarse.check(rod).is_ok().then_some(coarse)
+    }
 }
 
 /// x stations: upstream segment, rod, downstream segment; returns the stations and
