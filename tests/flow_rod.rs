@@ -2,11 +2,12 @@
 //! on the built-in coarse mesh: convergence and the drag coefficient.
 //!
 //! Numerics: the case's own (Rusanov flux, second order, Newton–Krylov; see
-//! docs/flow.md for the other fluxes). Grid
-//! study (second order): C_D = 1.2416 (coarse, 30 240 cells), 1.2542 (medium,
-//! 241 920 cells); the paper's quasi-steady 1.16 lies 7 % below the coarse value and
-//! the trend moves away from it, so the regression keeps the honest value (as issue 5
-//! asks), checked also against two independent bounds.
+//! docs/flow.md for the other fluxes). Grid study (second order, converged with
+//! Newton): C_D = 1.241564 (coarse, 30 240 cells, to 1e-11), 1.253998 (medium,
+//! 241 920 cells, to 1e-8), 1.26433 (fine, 1 935 360 cells, to 2e-7); the paper's
+//! quasi-steady 1.16 lies 7 % below the coarse value and the trend moves away from
+//! it, so the regression keeps the honest converged value, checked also against two
+//! independent bounds.
 
 use std::path::Path;
 
@@ -92,6 +93,24 @@ fn coarse_rod_converges_to_1e10_within_100_second_order_iterations() {
     assert!((cd(&seq) - cd(&r)).abs() < 1e-8);
 }
 
+/// Grid sequencing is for the Euler model: a viscous case on the same built-in
+/// mesh starts cold (a carried boundary layer stalls Newton, docs/flow.md), and
+/// `grid_sequencing = false` turns it off for Euler.
+#[test]
+fn only_euler_cold_starts_are_grid_sequenced() {
+    let (mut case, _) = coarse();
+    let levels = |case: &Case| {
+        let problem = FlowProblem::new(case).expect("flow problem");
+        problem.coarser_levels(case).expect("levels").len()
+    };
+    assert_eq!(levels(&case), 1);
+    case.spec.flow.grid_sequencing = false;
+    assert_eq!(levels(&case), 0);
+    case.spec.flow.grid_sequencing = true;
+    case.spec.flow.model = FlowModel::RansSa;
+    assert_eq!(levels(&case), 0);
+}
+
 #[test]
 fn coarse_rod_drag_coefficient() {
     let (case, mesh) = coarse();
@@ -117,8 +136,10 @@ fn coarse_rod_drag_coefficient() {
         f.force
     );
     assert_ne!(r.stop, StopReason::MaxIterations);
-    // Regression at the honest value: 1 % is the coarse-medium change (1.0 %).
-    assert!((c.CD / 1.2416 - 1.0).abs() < 0.01, "C_D = {}", c.CD);
+    // Regression at the honest converged value (1.241564 to a drop of 1e-11). The
+    // case's stop (drop 1e-6 or C_D steady to 1e-5) leaves C_D within ≈ 1e-5 of it;
+    // 0.1 % catches any change of the discretisation (the coarse–medium change is 1 %).
+    assert!((c.CD / 1.241564 - 1.0).abs() < 1e-3, "C_D = {}", c.CD);
     // Independent bounds (docs/references.md): at least the modified-Newtonian forebody
     // drag of the cylinder less 5 % (end relief on a finite rod), at most that plus
     // the vacuum base limit 2/(γM²) = 0.052 plus 5 %.

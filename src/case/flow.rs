@@ -12,7 +12,7 @@
 //! # threads = 2             # default: all cores
 //! model = "euler"           # euler | laminar | rans-sa (rod walls become no-slip)
 //! # wall_temperature = 300  # K, no-slip walls (default: adiabatic)
-//! grid_sequencing = true    # built-in mesh: start from the solutions on its coarser family members
+//! grid_sequencing = true    # built-in mesh, Euler: start from the solutions on its coarser family members
 //! ```
 
 use serde::{Deserialize, Serialize};
@@ -79,7 +79,8 @@ pub struct FlowSpec {
     pub wall_temperature: Option<f64>,
     /// Grid sequencing of a cold start on the built-in mesh: solve on the coarser
     /// meshes of its family first and start from their solution
-    /// ([`crate::problem::FlowProblem::solve_cold`]).
+    /// ([`crate::problem::FlowProblem::solve_cold`]). Euler only: the viscous
+    /// models start cold whatever this says.
     pub grid_sequencing: bool,
 }
 

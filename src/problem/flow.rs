@@ -71,9 +71,14 @@ impl FlowProblem {
     /// The coarser problems of the built-in mesh family that a cold start is
     /// sequenced through, coarsest first: every count halved ([`crate::mesh::RodFluidParams::coarsened`])
     /// while the halved mesh is still valid (the coarse preset gives one level,
-    /// medium two, fine three). None for a read mesh or `[flow] grid_sequencing = false`.
+    /// medium two, fine three). None for a read mesh, `[flow] grid_sequencing =
+    /// false`, or a viscous model: a boundary layer carried from a first layer twice
+    /// as thick starts the finer level at 170× its cold-start residual, and Newton
+    /// then stalls at 1e-2 (coarse rod, `rans-sa`, docs/flow.md).
     pub fn coarser_levels(&self, case: &Case) -> Result<Vec<FlowProblem>, ProblemError> {
-        let Some(mut params) = self.fluid.params.filter(|_| case.spec.flow.grid_sequencing) else {
+        let flow = &case.spec.flow;
+        let sequenced = flow.grid_sequencing && !flow.model.is_viscous();
+        let Some(mut params) = self.fluid.params.filter(|_| sequenced) else {
             return Ok(Vec::new());
         };
         let rod = case.spec.rod.frustum();
