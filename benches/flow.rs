@@ -196,7 +196,7 @@ fn newton_parts(
         bch.iter(|| {
             pool.install(|| {
                 let mut pre = |v: &[Cons], z: &mut [Cons]| ilu.solve(&lu, v, z);
-                krylov.solve(&sys, 1e-2, &mut b.du, &mut pre)
+                krylov.solve(&sys, 1e-2, 0, &mut b.du, &mut pre)
             })
         })
     });

@@ -93,6 +93,39 @@ fn coarse_rod_converges_to_1e10_within_100_second_order_iterations() {
     assert!((cd(&seq) - cd(&r)).abs() < 1e-8);
 }
 
+/// GMRES restarts (`newton_krylov_restarts`) give back the Newton steps a short
+/// Krylov basis truncates: with 8 vectors a cycle ends above the Eisenstat–Walker
+/// tolerance in the end-game, so the unrestarted Newton converges only linearly
+/// there; restarted from the true residual it meets the tolerance and needs fewer
+/// nonlinear iterations, and both converge to the same discrete solution
+/// (measured: 64 iterations unrestarted, 53 with 4 restarts, to 1e-9).
+#[test]
+fn krylov_restarts_recover_a_truncated_newton_step() {
+    let (mut case, _) = coarse();
+    case.spec.flow.residual_drop = 1e-9;
+    case.spec.flow.cd_tolerance = 0.0;
+    case.spec.flow.max_iterations = 300;
+    case.spec.flow.newton_krylov_dim = 8;
+    let solve_with = |restarts: usize| {
+        let mut case = case.clone();
+        case.spec.flow.newton_krylov_restarts = restarts;
+        let problem = FlowProblem::new(&case).expect("flow problem");
+        problem.solve_cold(&case, &mut |_| {}).expect("flow").0
+    };
+    let (short, restarted) = (solve_with(0), solve_with(4));
+    let cd =
+        |r: &aerorod::flow::FlowResult| r.forces.as_ref().map_or(f64::NAN, |f| f.coefficients.CD);
+    eprintln!(
+        "Krylov dim 8: {} iterations ({:.1e}) unrestarted, {} ({:.1e}) with 4 restarts",
+        short.iterations, short.residual_drop, restarted.iterations, restarted.residual_drop
+    );
+    assert_eq!(restarted.stop, StopReason::ResidualDrop);
+    assert!(restarted.iterations < short.iterations);
+    if short.stop == StopReason::ResidualDrop {
+        assert!((cd(&short) - cd(&restarted)).abs() < 1e-7);
+    }
+}
+
 /// Grid sequencing is for the Euler model: a viscous case on the same built-in
 /// mesh starts cold (a carried boundary layer stalls Newton, docs/flow.md), and
 /// `grid_sequencing = false` turns it off for Euler.

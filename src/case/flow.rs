@@ -49,6 +49,8 @@ pub struct FlowSpec {
     pub newton_cfl: f64,
     pub newton_krylov_dim: usize,
     pub newton_krylov_tol: f64,
+    /// GMRES restarts of a Newton step whose cycle ends above its tolerance.
+    pub newton_krylov_restarts: usize,
     /// `time_scheme = "newton"`: Newton takes over from LU-SGS once the second-order
     /// residual has fallen to this fraction of its peak (1: at once).
     pub newton_switch: f64,
@@ -103,6 +105,7 @@ impl Default for FlowSpec {
             newton_cfl: n.newton_cfl_max,
             newton_krylov_dim: n.newton_krylov_dim,
             newton_krylov_tol: n.newton_krylov_tol,
+            newton_krylov_restarts: n.newton_krylov_restarts,
             newton_switch: n.newton_switch,
             startup_iterations: n.startup_iterations,
             first_order_iterations: n.first_order_iterations,
@@ -142,6 +145,7 @@ impl FlowSpec {
             newton_cfl_max: self.newton_cfl,
             newton_krylov_dim: self.newton_krylov_dim,
             newton_krylov_tol: self.newton_krylov_tol,
+            newton_krylov_restarts: self.newton_krylov_restarts,
             newton_switch: self.newton_switch,
             newton_second_order: false,
             startup_iterations: self.startup_iterations,

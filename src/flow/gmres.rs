@@ -82,41 +82,86 @@ impl Krylov {
         }
     }
 
-    /// Solves for ΔU (into `du`) to relative tolerance `tol` in at most `dim` steps,
-    /// right-preconditioned by `precond(v, z)`: z = M⁻¹ v. Returns the achieved
-    /// relative residual of the linear system.
+    /// Solves for ΔU (into `du`) to relative tolerance `tol`, right-preconditioned by
+    /// `precond(v, z)`: z = M⁻¹ v, in cycles of at most `dim` steps: GMRES(m)
+    /// restarted from the true residual b − A ΔU (Saad 2003, Algorithm 6.11) up to
+    /// `restarts` times while a cycle ends above `tol`. Returns the achieved relative
+    /// residual of the linear system; `steps` counts the products of all cycles.
     pub fn solve(
         &mut self,
         s: &NewtonSystem,
         tol: f64,
+        restarts: usize,
         du: &mut [Cons],
         precond: &mut dyn FnMut(&[Cons], &mut [Cons]),
     ) -> f64 {
-        let dim = self.v.len() - 1;
-        let wdot = |a: &[Cons], b: &[Cons]| s.dot(a, b);
         // v0 = b / |b|, b = −R.
         self.v[0]
             .par_iter_mut()
             .zip(s.res.par_iter())
             .for_each(|(v, r)| *v = r.map(|x| -x));
-        let beta = wdot(&self.v[0], &self.v[0]).sqrt();
+        let b_norm = s.dot(&self.v[0], &self.v[0]).sqrt();
         du.iter_mut().for_each(|x| *x = [0.0; 5]);
         self.steps = 0;
-        if beta == 0.0 {
+        if b_norm == 0.0 {
             return 0.0;
         }
-        if !beta.is_finite() {
+        if !b_norm.is_finite() {
             return f64::NAN;
         }
         residual(s.mesh, s.disc, s.gas, s.jacobian, s.u, &mut self.ws);
         self.base.copy_from_slice(&self.ws.residual);
-        scale_in_place(&mut self.v[0], 1.0 / beta);
+        let mut beta = b_norm;
+        let mut rel = 1.0;
+        for cycle in 0..=restarts {
+            scale_in_place(&mut self.v[0], 1.0 / beta);
+            let (r_norm, breakdown) = self.cycle(s, beta, tol * b_norm, precond);
+            // ΔU += M⁻¹ V y (V y is in z).
+            precond(&self.z, &mut self.w);
+            du.par_iter_mut()
+                .zip(self.w.par_iter())
+                .for_each(|(d, w)| *d = std::array::from_fn(|k| d[k] + w[k]));
+            if du.iter().any(|x| x.iter().any(|v| !v.is_finite())) {
+                return f64::NAN;
+            }
+            rel = r_norm / b_norm;
+            if rel <= tol || breakdown || cycle == restarts {
+                break;
+            }
+            // Restart from the true residual b − A ΔU (not the cycle's estimate).
+            self.z.copy_from_slice(du);
+            self.apply(s);
+            self.v[0]
+                .par_iter_mut()
+                .zip(s.res.par_iter().zip(self.w.par_iter()))
+                .for_each(|(v, (r, w))| *v = std::array::from_fn(|k| -r[k] - w[k]));
+            beta = s.dot(&self.v[0], &self.v[0]).sqrt();
+            if !(beta > 0.0 && beta.is_finite()) {
+                break;
+            }
+        }
+        rel
+    }
+
+    /// One GMRES cycle from the unit vector v0 (the residual is `beta` v0): Arnoldi
+    /// with Givens rotations until the estimated residual norm falls to `target` or
+    /// `dim` steps, then z = V y of the least-squares solution. Returns the estimated
+    /// residual norm and whether the Krylov space broke down (no further progress).
+    fn cycle(
+        &mut self,
+        s: &NewtonSystem,
+        beta: f64,
+        target: f64,
+        precond: &mut dyn FnMut(&[Cons], &mut [Cons]),
+    ) -> (f64, bool) {
+        let dim = self.v.len() - 1;
+        let wdot = |a: &[Cons], b: &[Cons]| s.dot(a, b);
         let mut h = vec![vec![0.0f64; dim]; dim + 1];
         let (mut cs, mut sn) = (vec![0.0f64; dim], vec![0.0f64; dim]);
         let mut g = vec![0.0f64; dim + 1];
         g[0] = beta;
         let mut k_used = 0;
-        let mut rel = 1.0;
+        let mut breakdown = false;
         for j in 0..dim {
             // z_j = M⁻¹ v_j, w = A z_j.
             precond(&self.v[j], &mut self.z);
@@ -149,21 +194,20 @@ impl Krylov {
             g[j + 1] = -sn[j] * g[j];
             g[j] *= cs[j];
             k_used = j + 1;
-            rel = g[j + 1].abs() / beta;
-            if rel <= tol || hn == 0.0 || !hn.is_finite() {
+            breakdown = hn == 0.0 || !hn.is_finite();
+            if g[j + 1].abs() <= target || breakdown {
                 break;
             }
             if j + 1 < dim + 1 {
-                let (head, tail) = self.v.split_at_mut(j + 1);
-                let _ = head;
+                let (_, tail) = self.v.split_at_mut(j + 1);
                 tail[0]
                     .par_iter_mut()
                     .zip(self.w.par_iter())
                     .for_each(|(v, w)| *v = w.map(|x| x / hn));
             }
         }
-        self.steps = k_used;
-        // Back substitution H y = g, then ΔU = Σ z_j y_j.
+        self.steps += k_used;
+        // Back substitution H y = g, then z = Σ v_j y_j.
         let mut y = vec![0.0f64; k_used];
         for i in (0..k_used).rev() {
             let mut t = g[i];
@@ -182,11 +226,7 @@ impl Krylov {
             }
             *t = acc;
         });
-        precond(&self.z, du);
-        if du.iter().any(|x| x.iter().any(|v| !v.is_finite())) {
-            return f64::NAN;
-        }
-        rel
+        (g[k_used].abs(), breakdown)
     }
 
     /// w = (V/Δt) z + [R(U + ε z) − R(U)]/ε.

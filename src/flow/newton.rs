@@ -58,15 +58,23 @@ impl Forcing {
         }
     }
 
-    /// η for a right-hand side of norm `norm`, at least `eta_min`.
-    fn next(&mut self, norm: f64, eta_min: f64) -> f64 {
+    /// η for a right-hand side of norm `norm`, at least `eta_min`, and at least half
+    /// the reduction the solve still needs (`needed`: the stop's residual drop over
+    /// the current one), so that the last step does not oversolve (Kelley,
+    /// *Iterative Methods for Linear and Nonlinear Equations*, SIAM 1995, Eq. 6.20).
+    fn next(&mut self, norm: f64, eta_min: f64, needed: f64) -> f64 {
         let eta = if self.prev_norm.is_finite() && self.prev_norm > 0.0 {
             Self::GAMMA * (norm / self.prev_norm).powi(2)
         } else {
             Self::MAX
         };
         self.prev_norm = norm;
-        eta.clamp(eta_min.min(Self::MAX), Self::MAX)
+        let floor = if needed.is_finite() {
+            eta_min.max(0.5 * needed)
+        } else {
+            eta_min
+        };
+        eta.clamp(floor.min(Self::MAX), Self::MAX)
     }
 }
 
@@ -129,8 +137,17 @@ impl Stepper for NewtonStepper {
         };
         let (ilu, lu) = (&self.ilu, &self.jac);
         let mut precond = |v: &[Cons], z: &mut [Cons]| ilu.solve(lu, v, z);
-        let tol = self.forcing.next(sys.rhs_norm(), cx.num.newton_krylov_tol);
-        let rel = self.krylov.solve(&sys, tol, &mut self.du, &mut precond);
+        let needed = cx.num.residual_drop / cx.residual_drop;
+        let tol = self
+            .forcing
+            .next(sys.rhs_norm(), cx.num.newton_krylov_tol, needed);
+        let rel = self.krylov.solve(
+            &sys,
+            tol,
+            cx.num.newton_krylov_restarts,
+            &mut self.du,
+            &mut precond,
+        );
         if rel.is_nan() {
             return Some(0);
         }
@@ -150,14 +167,18 @@ mod tests {
     fn forcing_follows_eisenstat_walker_choice_2_within_its_bounds() {
         let mut f = Forcing::new();
         // No history: the loosest tolerance.
-        assert_eq!(f.next(1.0, 1e-3), Forcing::MAX);
+        assert_eq!(f.next(1.0, 1e-3, f64::NAN), Forcing::MAX);
         // ‖R‖ halves: η = 0.9 · 0.25.
-        assert!((f.next(0.5, 1e-3) - 0.225).abs() < 1e-15);
+        assert!((f.next(0.5, 1e-3, f64::NAN) - 0.225).abs() < 1e-15);
         // ‖R‖ falls 10×: 0.9e-2.
-        assert!((f.next(5e-2, 1e-3) - 0.009).abs() < 1e-15);
+        assert!((f.next(5e-2, 1e-3, f64::NAN) - 0.009).abs() < 1e-15);
         // 100×: 0.9e-4, clamped up to η_min.
-        assert_eq!(f.next(5e-4, 1e-3), 1e-3);
+        assert_eq!(f.next(5e-4, 1e-3, f64::NAN), 1e-3);
         // A rising residual cannot loosen beyond the maximum.
-        assert_eq!(f.next(1.0, 1e-3), Forcing::MAX);
+        assert_eq!(f.next(1.0, 1e-3, f64::NAN), Forcing::MAX);
+        // 100× again, but the stop is only 1/40 of the way down: η = 0.5/40.
+        assert!((f.next(1e-2, 1e-3, 1.0 / 40.0) - 0.0125).abs() < 1e-15);
+        // Past the stop (needed > 1): no looser than the maximum.
+        assert_eq!(f.next(1e-4, 1e-3, 3.0), Forcing::MAX);
     }
 }

@@ -104,6 +104,9 @@ pub struct Numerics {
     pub newton_cfl_max: f64,
     pub newton_krylov_dim: usize,
     pub newton_krylov_tol: f64,
+    /// Restarts of GMRES(`newton_krylov_dim`) while a cycle ends above the forcing
+    /// tolerance (0: one cycle).
+    pub newton_krylov_restarts: usize,
     /// Newton takes over from the LU-SGS start-up once the second-order residual has
     /// fallen to this fraction of its peak (1: at the start of the second-order phase).
     pub newton_switch: f64,
@@ -150,6 +153,7 @@ impl Default for Numerics {
             newton_cfl_max: 1e6,
             newton_krylov_dim: 30,
             newton_krylov_tol: 1e-3,
+            newton_krylov_restarts: 0,
             newton_switch: 0.02,
             newton_second_order: false,
             startup_iterations: 200,

@@ -358,6 +358,7 @@ fn march(
             num,
             opt: &opt,
             cfl: cfl.cfl,
+            residual_drop: drop,
             u_scale: pb.u_scale,
         };
         let active = startup.as_mut().unwrap_or(&mut stepper);

@@ -25,6 +25,9 @@ pub struct StepContext<'a> {
     /// The residual being driven to zero this iteration (flux, order, limiter).
     pub opt: &'a ResidualOptions,
     pub cfl: f64,
+    /// The residual drop of `u` (‖R‖ against the cold-start reference): with
+    /// `num.residual_drop` it tells a step how much reduction the solve still needs.
+    pub residual_drop: f64,
     /// Free-stream conservative scales (ρ∞, ρ∞V∞ ×3, ρ∞E∞) for norms and perturbations.
     pub u_scale: [f64; 5],
 }
@@ -191,7 +194,7 @@ impl Stepper for GmresStepper {
         };
         let rel = self
             .krylov
-            .solve(&sys, cx.num.krylov_tol, &mut lu.du, &mut precond);
+            .solve(&sys, cx.num.krylov_tol, 0, &mut lu.du, &mut precond);
         if rel.is_nan() || rel >= 0.99 {
             // No Krylov progress: take the plain LU-SGS step instead.
             lu.solve(cx, u, ws);
