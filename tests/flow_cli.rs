@@ -74,4 +74,19 @@ fn flow_verb_writes_the_files_and_the_json_contract() {
     let q_x = std::fs::read_to_string(out.join("sectional_load.csv")).unwrap();
     // `[flow] sectional_bins` = 49 is raised to the beam's 200 segments (finer).
     assert_eq!(q_x.lines().count(), 1 + 200);
+
+    // The per-cell residual is the field whose RMS is the reported drop (the solve
+    // stopped right after its last evaluation: residual drop or settled force).
+    assert_eq!(j["converged"], true);
+    let r = &fluid
+        .cell_data
+        .iter()
+        .find(|f| f.name == "Residual")
+        .unwrap()
+        .values;
+    let rms = (r.iter().map(|v| v * v).sum::<f64>() / r.len() as f64).sqrt();
+    assert!(
+        (rms / num(&j["residual_drop"]) - 1.0).abs() < 1e-9,
+        "RMS {rms}"
+    );
 }

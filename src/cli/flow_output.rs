@@ -79,7 +79,8 @@ pub fn write_all(
     Ok(written)
 }
 
-/// The fluid cells with `Density`, `Velocity`, `Pressure`, `Temperature`, `Mach`, `Cp`,
+/// The fluid cells with `Density`, `Velocity`, `Pressure`, `Temperature`, `Mach`, `Cp`, `Residual`
+/// (the last mean-flow residual per cell, scaled so that its RMS is the residual drop),
 /// and for the viscous models `Viscosity`, `EddyViscosity` (Pa s), `NuTilde`
 /// (m²/s, rans-sa) and `WallDistance` (m).
 pub fn fluid_grid(mesh: &FluidMesh, settings: &FlowSettings, r: &FlowResult) -> VtuGrid {
@@ -128,6 +129,7 @@ fn inviscid_fluid_grid(mesh: &FluidMesh, settings: &FlowSettings, r: &FlowResult
             "Cp",
             r.prim.iter().map(|w| (w.p - p_inf) / q).collect(),
         ))
+        .with_cell_field(Field::scalar("Residual", r.cell_residual.clone()))
 }
 
 /// The force patch (rod wall) with `Cp`, `Pressure` and `Traction` per face (and

@@ -69,6 +69,10 @@ pub struct FlowResult {
     pub state: FlowState,
     /// Primitive variables per cell.
     pub prim: Vec<Prim>,
+    /// Per cell, the mean-flow residual of the last evaluation scaled as in the
+    /// residual norm and over the cold-start reference, so that its RMS is the
+    /// residual drop (`Residual` in `fluid.vtu`: where a stalled solve sits).
+    pub cell_residual: Vec<f64>,
     /// Reconstructed interior state on each boundary face (index f − n_internal).
     pub boundary_state: Vec<Prim>,
     pub forces: Option<Forces>,
@@ -86,13 +90,24 @@ pub struct FlowResult {
 
 /// Scaled RMS residual: √(mean_i Σ_k (R_ik / (s_k V_i^(2/3)))²), s = free-stream fluxes.
 fn residual_norm(mesh: &FluidMesh, res: &[Cons], scale: &[f64; 5]) -> f64 {
-    let sum = super::reduction::sum(res.len(), |i| {
-        let a = mesh.cell_volume[i].powf(2.0 / 3.0);
-        (0..5)
-            .map(|k| (res[i][k] / (scale[k] * a)).powi(2))
-            .sum::<f64>()
-    });
+    let sum = super::reduction::sum(res.len(), |i| cell_residual_sq(mesh, res, scale, i));
     (sum / res.len().max(1) as f64).sqrt()
+}
+
+/// Cell i's term Σ_k (R_ik / (s_k V_i^(2/3)))² of [`residual_norm`].
+fn cell_residual_sq(mesh: &FluidMesh, res: &[Cons], scale: &[f64; 5], i: usize) -> f64 {
+    let a = mesh.cell_volume[i].powf(2.0 / 3.0);
+    (0..5)
+        .map(|k| (res[i][k] / (scale[k] * a)).powi(2))
+        .sum::<f64>()
+}
+
+/// Per cell, √(Σ_k (R_ik / (s_k V_i^(2/3)))²) over the cold-start reference: the
+/// field whose RMS is the residual drop ([`FlowResult::cell_residual`]).
+fn cell_residuals(mesh: &FluidMesh, res: &[Cons], scale: &[f64; 5], reference: f64) -> Vec<f64> {
+    (0..res.len())
+        .map(|i| cell_residual_sq(mesh, res, scale, i).sqrt() / reference)
+        .collect()
 }
 
 fn check_state(mesh: &FluidMesh, gas: &Gas, state: &FlowState) -> Result<(), FlowError> {
@@ -381,12 +396,15 @@ fn march(
     }
     // Make prim/boundary_state consistent with the returned state.
     let prim: Vec<Prim> = u.iter().map(|c| pb.gas.to_prim(c)).collect();
+    let reference_norm = reference.filter(|r| *r > 0.0).unwrap_or(1.0);
+    let cell_residual = cell_residuals(mesh, &ws.residual, &pb.flux_scale, reference_norm);
     let viscous = pb
         .viscous
         .map(|tr| super::friction::fields(mesh, &pb.disc, &pb.gas, &tr, &ws, sa.as_ref(), split));
     Ok(FlowResult {
         viscous,
         prim,
+        cell_residual,
         boundary_state: ws.boundary_state,
         state: FlowState {
             cons: u,
