@@ -4,7 +4,7 @@
 //! Numerics: the case's own (Rusanov flux, second order, Newton–Krylov; see
 //! docs/flow.md for the other fluxes). Grid study (second order, converged with
 //! Newton): C_D = 1.241564 (coarse, 30 240 cells, to 1e-11), 1.253998 (medium,
-//! 241 920 cells, to 1e-8), 1.26433 (fine, 1 935 360 cells, to 2e-7); the paper's
+//! 241 920 cells, to 1e-8), 1.2643300 (fine, 1 935 360 cells, to 6e-9); the paper's
 //! quasi-steady 1.16 lies 7 % below the coarse value and the trend moves away from
 //! it, so the regression keeps the honest converged value, checked also against two
 //! independent bounds.
