@@ -103,4 +103,43 @@ mod tests {
         assert!((t.rho - inf.rho).abs() < 1e-12 && (t.p - inf.p).abs() < 1e-7);
         assert!((t.vel - inf.vel).norm() < 1e-9);
     }
+
+    /// On a face tangential to the free stream (u∞·n = 0) the far-field ghost is
+    /// continuous in the interior normal velocity: a step of 2 mm/s in uₙ (1 mm/s in
+    /// u_b, across u_b = 0) moves it by O(step/(δ c_b)) ≈ 3e-4, where the upstream
+    /// switch used to jump from the interior's entropy and tangential velocity to the
+    /// free stream's (here a factor 2.9 in density and 287 m/s).
+    #[test]
+    fn farfield_is_continuous_across_a_tangential_face() {
+        let g = Gas::new(1.4, 287.05);
+        let inf = Prim {
+            rho: 1.225,
+            vel: Vec3::new(0.0, 0.0, 1787.0),
+            p: 101325.0,
+        };
+        let n = Vec3::x();
+        let ghost = |un: f64| {
+            // A wake state: other entropy and tangential velocity than the free
+            // stream, shifted so that u_b = (R⁺ + R⁻)/2 = un/2.
+            let w = Prim {
+                rho: 0.9,
+                vel: Vec3::new(un, 0.0, 1500.0),
+                p: 101325.0,
+            };
+            let k = 2.0 / g.gm1;
+            let shift = -(k * g.sound_speed(&w) - k * g.sound_speed(&inf));
+            let w = Prim {
+                vel: Vec3::new(un + shift, 0.0, 1500.0),
+                ..w
+            };
+            BoundaryKind::Farfield.ghost(&g, &w, &n, &inf)
+        };
+        let (a, b) = (ghost(-1e-3), ghost(1e-3));
+        assert!((a.rho - b.rho).abs() < 1e-3 * a.rho, "{a:?} {b:?}");
+        assert!((a.vel - b.vel).norm() < 1.0, "{a:?} {b:?}");
+        // Away from u_b = 0 each side is its own upstream: the free stream's
+        // tangential velocity on inflow, the interior's on outflow.
+        assert!((ghost(-100.0).vel.z - 1787.0).abs() < 1e-6);
+        assert!((ghost(100.0).vel.z - 1500.0).abs() < 1e-6);
+    }
 }
