@@ -87,17 +87,14 @@ pub fn run(args: &FlowArgs) -> Result<()> {
     let (result, levels) = solved?;
     let mut t = String::new();
     for l in &levels {
-        t += &format!(
-            "  grid sequencing: {} cells, {} iterations, residual drop {:.2e}, {:.1} s\n",
-            l.cells, l.iterations, l.residual_drop, l.wall_time_s
-        );
+        t += &format!("  {l}\n");
     }
-    let sequencing_s: f64 = levels.iter().map(|l| l.wall_time_s).sum();
     let info = RunInfo {
         threads,
         mesh_source: fluid.source.clone(),
         levels,
     };
+    let sequencing_s = info.sequencing_s();
     let mut written = write_all(&out, mesh, settings, &result, &info)?;
     let path = out.join(CHECKPOINT);
     write_checkpoint(&path, &resume::flow_checkpoint(&result.state, fingerprint))?;

@@ -21,6 +21,13 @@ pub struct RunInfo {
     pub levels: Vec<SequenceLevel>,
 }
 
+impl RunInfo {
+    /// Wall time of the coarser levels, s.
+    pub fn sequencing_s(&self) -> f64 {
+        self.levels.iter().map(|l| l.wall_time_s).sum()
+    }
+}
+
 /// Writes every output file into `out`; returns the paths written.
 pub fn write_all(
     out: &Path,
@@ -208,7 +215,7 @@ fn summary(
         .map_or((nan, nan), |f| (f.area, f.length));
     let cells = mesh.n_cells();
     let per = r.wall_time_s * 1e6 / (cells.max(1) * r.iterations.max(1)) as f64;
-    let sequencing_s: f64 = info.levels.iter().map(|l| l.wall_time_s).sum();
+    let sequencing_s = info.sequencing_s();
     let n = &settings.numerics;
     let coefficients_of = |f: &Forces| {
         let c = &f.coefficients;

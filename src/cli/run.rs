@@ -164,10 +164,7 @@ fn start_state(problem: &CoupledProblem, out: &Path, resume: bool) -> Result<Opt
         })?;
         bar.finish_and_clear();
         for l in &levels {
-            emit(&format!(
-                "grid sequencing: {} cells, {} iterations, residual drop {:.2e}, {:.1} s\n",
-                l.cells, l.iterations, l.residual_drop, l.wall_time_s
-            ))?;
+            emit(&format!("{l}\n"))?;
         }
         return Ok(Some(state));
     }

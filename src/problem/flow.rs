@@ -25,6 +25,16 @@ pub struct SequenceLevel {
 /// C_D, docs/flow.md) is far above what a tighter solve would remove.
 const LEVEL_RESIDUAL_DROP: f64 = 1e-4;
 
+impl std::fmt::Display for SequenceLevel {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "grid sequencing: {} cells, {} iterations, residual drop {:.2e}, {:.1} s",
+            self.cells, self.iterations, self.residual_drop, self.wall_time_s
+        )
+    }
+}
+
 /// The fluid side of a case, ready to solve.
 #[derive(Debug, Clone)]
 pub struct FlowProblem {
