@@ -181,13 +181,15 @@ fn newton_parts(
         bch.iter(|| pool.install(|| ilu.solve(&lu, &ws.residual, &mut b.du)))
     });
     let mut krylov = Krylov::new(mesh, 30);
+    let rhs = ws.residual.clone();
     let sys = NewtonSystem {
         mesh,
         disc: d,
         gas: &p.gas,
         jacobian: &p.opt,
         u: p.u,
-        res: &ws.residual,
+        res: &rhs,
+        res_is_base: true,
         time_diag: &time_diag,
         diag: &weight,
         scale,
@@ -196,7 +198,7 @@ fn newton_parts(
         bch.iter(|| {
             pool.install(|| {
                 let mut pre = |v: &[Cons], z: &mut [Cons]| ilu.solve(&lu, v, z);
-                krylov.solve(&sys, 1e-2, 0, &mut b.du, &mut pre)
+                krylov.solve(&sys, ws, 1e-2, 0, &mut b.du, &mut pre)
             })
         })
     });

@@ -11,6 +11,12 @@
 //!
 //! Inner products are weighted per cell by 1/D_i² and per component by 1/s_k² (free-
 //! stream conservative scales), so that all equations and cells count alike.
+//!
+//! The basis is stored in single precision and every operation on it is done in
+//! double (compressed-basis GMRES: Aliaga, Anzt, Grützmacher, Quintana-Ortí and
+//! Tomás, Int. J. High Perform. Comput. Appl. 36 (2022) 1–16): its rounding of
+//! 6·10⁻⁸ relative lies far below the forcing terms (≥ 10⁻³ by default) the
+//! solves go to, and it halves the basis, the largest array of a Newton step.
 
 use rayon::prelude::*;
 
@@ -19,17 +25,23 @@ use super::gas::{Cons, Gas};
 use super::residual::{residual, ResidualOptions, Workspace};
 use crate::mesh::FluidMesh;
 
+/// A basis vector's entry for one cell (single precision).
+type StoredCons = [f32; 5];
+
+/// Gram–Schmidt is repeated when it leaves less than this fraction of ‖w‖ (1/√2).
+const REORTHOGONALIZE: f64 = std::f64::consts::FRAC_1_SQRT_2;
+
 /// Krylov vectors and scratch, allocated once per solve.
 #[derive(Debug, Clone)]
 pub struct Krylov {
     /// The Arnoldi basis (m + 1 vectors).
-    v: Vec<Vec<Cons>>,
+    v: Vec<Vec<StoredCons>>,
     /// z = M⁻¹ v_j of the current Arnoldi step, then V y.
     z: Vec<Cons>,
     w: Vec<Cons>,
     perturbed: Vec<Cons>,
+    /// R(U) of the Jacobian's residual, the base of the differences.
     base: Vec<Cons>,
-    pub(super) ws: Workspace,
     /// Arnoldi steps (preconditioned products) of the last solve.
     pub steps: usize,
 }
@@ -44,6 +56,9 @@ pub struct NewtonSystem<'a> {
     pub u: &'a [Cons],
     /// The right-hand side residual R(U) (any order).
     pub res: &'a [Cons],
+    /// `res` is the residual of `jacobian` at `u` (Newton), so that it is also the
+    /// base of the differences.
+    pub res_is_base: bool,
     /// V_i/Δt_i, and the cell weights D_i = V_i/Δt_i + ½ Σ λ|S| of the inner product.
     pub time_diag: &'a [f64],
     pub diag: &'a [f64],
@@ -53,11 +68,11 @@ pub struct NewtonSystem<'a> {
 
 impl NewtonSystem<'_> {
     /// ⟨a, b⟩ weighted per cell by 1/D_i² and per component by 1/s_k².
-    fn dot(&self, a: &[Cons], b: &[Cons]) -> f64 {
+    fn dot<T: Copy + Into<f64> + Send + Sync>(&self, a: &[Cons], b: &[[T; 5]]) -> f64 {
         super::reduction::sum(a.len(), |i| {
             let w = 1.0 / (self.diag[i] * self.diag[i]);
             (0..5)
-                .map(|k| a[i][k] * b[i][k] * w / (self.scale[k] * self.scale[k]))
+                .map(|k| a[i][k] * b[i][k].into() * w / (self.scale[k] * self.scale[k]))
                 .sum::<f64>()
         })
     }
@@ -77,7 +92,6 @@ impl Krylov {
             w: vec![[0.0; 5]; nc],
             perturbed: vec![[0.0; 5]; nc],
             base: vec![[0.0; 5]; nc],
-            ws: Workspace::new(mesh),
             steps: 0,
         }
     }
@@ -85,22 +99,24 @@ impl Krylov {
     /// Solves for ΔU (into `du`) to relative tolerance `tol`, right-preconditioned by
     /// `precond(v, z)`: z = M⁻¹ v, in cycles of at most `dim` steps: GMRES(m)
     /// restarted from the true residual b − A ΔU (Saad 2003, Algorithm 6.11) up to
-    /// `restarts` times while a cycle ends above `tol`. Returns the achieved relative
+    /// `restarts` times while a cycle ends above `tol`. `ws` is the scratch of the
+    /// residual evaluations (it must not hold `s.res`). Returns the achieved relative
     /// residual of the linear system; `steps` counts the products of all cycles.
     pub fn solve(
         &mut self,
         s: &NewtonSystem,
+        ws: &mut Workspace,
         tol: f64,
         restarts: usize,
         du: &mut [Cons],
         precond: &mut dyn FnMut(&[Cons], &mut [Cons]),
     ) -> f64 {
-        // v0 = b / |b|, b = −R.
-        self.v[0]
+        // The first residual b = −R.
+        self.w
             .par_iter_mut()
             .zip(s.res.par_iter())
-            .for_each(|(v, r)| *v = r.map(|x| -x));
-        let b_norm = s.dot(&self.v[0], &self.v[0]).sqrt();
+            .for_each(|(w, r)| *w = r.map(|x| -x));
+        let b_norm = s.dot(&self.w, &self.w).sqrt();
         du.iter_mut().for_each(|x| *x = [0.0; 5]);
         self.steps = 0;
         if b_norm == 0.0 {
@@ -109,13 +125,17 @@ impl Krylov {
         if !b_norm.is_finite() {
             return f64::NAN;
         }
-        residual(s.mesh, s.disc, s.gas, s.jacobian, s.u, &mut self.ws);
-        self.base.copy_from_slice(&self.ws.residual);
+        if s.res_is_base {
+            self.base.copy_from_slice(s.res);
+        } else {
+            residual(s.mesh, s.disc, s.gas, s.jacobian, s.u, ws);
+            self.base.copy_from_slice(&ws.residual);
+        }
         let mut beta = b_norm;
         let mut rel = 1.0;
         for cycle in 0..=restarts {
-            scale_in_place(&mut self.v[0], 1.0 / beta);
-            let (r_norm, breakdown) = self.cycle(s, beta, tol * b_norm, precond);
+            store_scaled(&mut self.v[0], &self.w, 1.0 / beta);
+            let (r_norm, breakdown) = self.cycle(s, ws, beta, tol * b_norm, precond);
             // ΔU += M⁻¹ V y (V y is in z).
             precond(&self.z, &mut self.w);
             du.par_iter_mut()
@@ -130,12 +150,12 @@ impl Krylov {
             }
             // Restart from the true residual b − A ΔU (not the cycle's estimate).
             self.z.copy_from_slice(du);
-            self.apply(s);
-            self.v[0]
+            self.apply(s, ws);
+            self.w
                 .par_iter_mut()
-                .zip(s.res.par_iter().zip(self.w.par_iter()))
-                .for_each(|(v, (r, w))| *v = std::array::from_fn(|k| -r[k] - w[k]));
-            beta = s.dot(&self.v[0], &self.v[0]).sqrt();
+                .zip(s.res.par_iter())
+                .for_each(|(w, r)| *w = std::array::from_fn(|k| -r[k] - w[k]));
+            beta = s.dot(&self.w, &self.w).sqrt();
             if !(beta > 0.0 && beta.is_finite()) {
                 break;
             }
@@ -150,12 +170,12 @@ impl Krylov {
     fn cycle(
         &mut self,
         s: &NewtonSystem,
+        ws: &mut Workspace,
         beta: f64,
         target: f64,
         precond: &mut dyn FnMut(&[Cons], &mut [Cons]),
     ) -> (f64, bool) {
         let dim = self.v.len() - 1;
-        let wdot = |a: &[Cons], b: &[Cons]| s.dot(a, b);
         let mut h = vec![vec![0.0f64; dim]; dim + 1];
         let (mut cs, mut sn) = (vec![0.0f64; dim], vec![0.0f64; dim]);
         let mut g = vec![0.0f64; dim + 1];
@@ -163,20 +183,24 @@ impl Krylov {
         let mut k_used = 0;
         let mut breakdown = false;
         for j in 0..dim {
-            // z_j = M⁻¹ v_j, w = A z_j.
-            precond(&self.v[j], &mut self.z);
-            self.apply(s);
-            #[allow(clippy::needless_range_loop)]
-            for i in 0..=j {
-                let hij = wdot(&self.w, &self.v[i]);
-                h[i][j] = hij;
-                let vi = &self.v[i];
-                self.w
-                    .par_iter_mut()
-                    .zip(vi.par_iter())
-                    .for_each(|(w, v)| *w = std::array::from_fn(|k| w[k] - hij * v[k]));
+            // z_j = M⁻¹ v_j, w = A z_j (v_j widened into w first).
+            self.w
+                .par_iter_mut()
+                .zip(self.v[j].par_iter())
+                .for_each(|(w, v)| *w = v.map(f64::from));
+            precond(&self.w, &mut self.z);
+            self.apply(s, ws);
+            // Modified Gram–Schmidt, repeated once when it cancelled most of w
+            // (Daniel, Gragg, Kaufman & Stewart, Math. Comp. 30 (1976) 772–795: "twice
+            // is enough"): against a single-precision basis one pass leaves w only
+            // orthogonal to 10⁻⁷ of its original length, which a stagnating cycle's
+            // small ‖w‖ would amplify into a dependent basis.
+            let w_norm = s.dot(&self.w, &self.w).sqrt();
+            self.orthogonalize(s, j, &mut h);
+            if s.dot(&self.w, &self.w).sqrt() < REORTHOGONALIZE * w_norm {
+                self.orthogonalize(s, j, &mut h);
             }
-            let hn = wdot(&self.w, &self.w).sqrt();
+            let hn = s.dot(&self.w, &self.w).sqrt();
             h[j + 1][j] = hn;
             for i in 0..j {
                 let t = cs[i] * h[i][j] + sn[i] * h[i + 1][j];
@@ -198,13 +222,7 @@ impl Krylov {
             if g[j + 1].abs() <= target || breakdown {
                 break;
             }
-            if j + 1 < dim + 1 {
-                let (_, tail) = self.v.split_at_mut(j + 1);
-                tail[0]
-                    .par_iter_mut()
-                    .zip(self.w.par_iter())
-                    .for_each(|(v, w)| *v = w.map(|x| x / hn));
-            }
+            store_scaled(&mut self.v[j + 1], &self.w, 1.0 / hn);
         }
         self.steps += k_used;
         // Back substitution H y = g, then z = Σ v_j y_j.
@@ -221,7 +239,7 @@ impl Krylov {
             let mut acc = [0.0; 5];
             for (j, yj) in y.iter().enumerate() {
                 for k in 0..5 {
-                    acc[k] += yj * v[j][c][k];
+                    acc[k] += yj * f64::from(v[j][c][k]);
                 }
             }
             *t = acc;
@@ -229,8 +247,21 @@ impl Krylov {
         (g[k_used].abs(), breakdown)
     }
 
-    /// w = (V/Δt) z + [R(U + ε z) − R(U)]/ε.
-    fn apply(&mut self, s: &NewtonSystem) {
+    /// w ← w − Σ_{i ≤ j} ⟨w, v_i⟩ v_i (modified Gram–Schmidt), the coefficients
+    /// added to column j of `h`.
+    fn orthogonalize(&mut self, s: &NewtonSystem, j: usize, h: &mut [Vec<f64>]) {
+        for (i, vi) in self.v[..=j].iter().enumerate() {
+            let hij = s.dot(&self.w, vi);
+            h[i][j] += hij;
+            self.w
+                .par_iter_mut()
+                .zip(vi.par_iter())
+                .for_each(|(w, v)| *w = std::array::from_fn(|k| w[k] - hij * f64::from(v[k])));
+        }
+    }
+
+    /// w = (V/Δt) z + [R(U + ε z) − R(U)]/ε, R evaluated in `ws`.
+    fn apply(&mut self, s: &NewtonSystem, ws: &mut Workspace) {
         let z = &self.z;
         let zmax = z
             .par_iter()
@@ -268,21 +299,17 @@ impl Krylov {
             .par_iter_mut()
             .zip(s.u.par_iter().zip(z.par_iter()))
             .for_each(|(p, (u, z))| *p = std::array::from_fn(|k| u[k] + eps * z[k]));
-        residual(
-            s.mesh,
-            s.disc,
-            s.gas,
-            s.jacobian,
-            &self.perturbed,
-            &mut self.ws,
-        );
-        let (r1, r0) = (&self.ws.residual, &self.base);
+        residual(s.mesh, s.disc, s.gas, s.jacobian, &self.perturbed, ws);
+        let (r1, r0) = (&ws.residual, &self.base);
         self.w.par_iter_mut().enumerate().for_each(|(c, w)| {
             *w = std::array::from_fn(|k| s.time_diag[c] * z[c][k] + (r1[c][k] - r0[c][k]) / eps)
         });
     }
 }
 
-fn scale_in_place(v: &mut [Cons], a: f64) {
-    v.par_iter_mut().for_each(|x| *x = x.map(|y| y * a));
+/// v = a w, rounded to the basis' single precision.
+fn store_scaled(v: &mut [StoredCons], w: &[Cons], a: f64) {
+    v.par_iter_mut()
+        .zip(w.par_iter())
+        .for_each(|(v, w)| *v = w.map(|x| (x * a) as f32));
 }

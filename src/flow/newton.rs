@@ -28,6 +28,9 @@ pub struct NewtonStepper {
     time_diag: Vec<f64>,
     weight: Vec<f64>,
     du: Vec<Cons>,
+    /// R(U) of this step: the matrix-free products evaluate their residuals in the
+    /// driver's workspace, which holds it on entry.
+    rhs: Vec<Cons>,
     /// Per-face viscous diffusion coefficients (viscous models only).
     kappa: Vec<f64>,
     krylov: Krylov,
@@ -88,6 +91,7 @@ impl NewtonStepper {
             time_diag: vec![0.0; nc],
             weight: vec![0.0; nc],
             du: vec![[0.0; 5]; nc],
+            rhs: vec![[0.0; 5]; nc],
             kappa: vec![0.0; mesh.n_faces()],
             krylov: Krylov::new(mesh, krylov_dim),
             forcing: Forcing::new(),
@@ -121,16 +125,17 @@ impl Stepper for NewtonStepper {
             // A singular pivot: no step this time (the CFL controller cuts back).
             return Some(0);
         }
-        // The matrix-free products see the same ν̃ and (frozen) limiter as R(U).
-        self.krylov.ws.nu_tilde.clone_from(&ws.nu_tilde);
-        self.krylov.ws.phi.clone_from(&ws.phi);
+        // The matrix-free products run in `ws`, so they see the same ν̃ and (frozen)
+        // limiter as R(U); its residual is kept.
+        self.rhs.copy_from_slice(&ws.residual);
         let sys = NewtonSystem {
             mesh: cx.mesh,
             disc: cx.disc,
             gas: cx.gas,
             jacobian: o,
             u,
-            res: &ws.residual,
+            res: &self.rhs,
+            res_is_base: true,
             time_diag: &self.time_diag,
             diag: &self.weight,
             scale: cx.u_scale,
@@ -143,6 +148,7 @@ impl Stepper for NewtonStepper {
             .next(sys.rhs_norm(), cx.num.newton_krylov_tol, needed);
         let rel = self.krylov.solve(
             &sys,
+            ws,
             tol,
             cx.num.newton_krylov_restarts,
             &mut self.du,

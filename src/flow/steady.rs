@@ -394,6 +394,12 @@ fn march(
         }
         cfl.update(num, norm);
     }
+    if stop == StopReason::MaxIterations {
+        // The last step's state was not evaluated (and the Newton products leave a
+        // perturbed state's fields in `ws`): evaluate it for the output.
+        residual(mesh, &pb.disc, &pb.gas, &pb.options(&phases), &u, &mut ws);
+        (forces, split) = pb.forces(&ws);
+    }
     // Make prim/boundary_state consistent with the returned state.
     let prim: Vec<Prim> = u.iter().map(|c| pb.gas.to_prim(c)).collect();
     let reference_norm = reference.filter(|r| *r > 0.0).unwrap_or(1.0);

@@ -58,6 +58,7 @@ pub fn for_scheme(
             lusgs: LuSgsStepper::new(nc),
             time_diag: vec![0.0; nc],
             krylov: Krylov::new(mesh, num.krylov_dim),
+            scratch: Workspace::new(mesh),
         }),
         TimeScheme::Rk4 => Box::new(Rk4Stepper {
             diag: vec![0.0; nc],
@@ -164,6 +165,9 @@ pub struct GmresStepper {
     lusgs: LuSgsStepper,
     time_diag: Vec<f64>,
     krylov: Krylov,
+    /// The Krylov products' residual evaluations: the LU-SGS preconditioner reads
+    /// the face spectral radii of R(U) in the driver's workspace throughout.
+    scratch: Workspace,
 }
 
 impl Stepper for GmresStepper {
@@ -171,7 +175,7 @@ impl Stepper for GmresStepper {
         let lu = &mut self.lusgs;
         local_diagonal(cx.mesh, &ws.face_lambda, cx.cfl, 0.5, &mut lu.diag);
         local_diagonal(cx.mesh, &ws.face_lambda, cx.cfl, 0.0, &mut self.time_diag);
-        self.krylov.ws.nu_tilde.clone_from(&ws.nu_tilde);
+        self.scratch.nu_tilde.clone_from(&ws.nu_tilde);
         let jac = ResidualOptions {
             second_order: cx.opt.second_order && cx.num.newton_second_order,
             freeze_limiter: false,
@@ -184,6 +188,7 @@ impl Stepper for GmresStepper {
             jacobian: &jac,
             u,
             res: &ws.residual,
+            res_is_base: false,
             time_diag: &self.time_diag,
             diag: &lu.diag,
             scale: cx.u_scale,
@@ -192,9 +197,14 @@ impl Stepper for GmresStepper {
         let mut precond = |v: &[Cons], z: &mut [Cons]| {
             lusgs(cx.mesh, cx.disc, cx.gas, u, v, lam, diag, 1, z);
         };
-        let rel = self
-            .krylov
-            .solve(&sys, cx.num.krylov_tol, 0, &mut lu.du, &mut precond);
+        let rel = self.krylov.solve(
+            &sys,
+            &mut self.scratch,
+            cx.num.krylov_tol,
+            0,
+            &mut lu.du,
+            &mut precond,
+        );
         if rel.is_nan() || rel >= 0.99 {
             // No Krylov progress: take the plain LU-SGS step instead.
             lu.solve(cx, u, ws);
