@@ -67,13 +67,17 @@ pub struct NewtonSystem<'a> {
 }
 
 impl NewtonSystem<'_> {
+    /// The inner-product weights of cell i: 1/(D_i s_k)².
+    fn weights(&self, i: usize) -> [f64; 5] {
+        let w = 1.0 / (self.diag[i] * self.diag[i]);
+        std::array::from_fn(|k| w / (self.scale[k] * self.scale[k]))
+    }
+
     /// ⟨a, b⟩ weighted per cell by 1/D_i² and per component by 1/s_k².
     fn dot<T: Copy + Into<f64> + Send + Sync>(&self, a: &[Cons], b: &[[T; 5]]) -> f64 {
         super::reduction::sum(a.len(), |i| {
-            let w = 1.0 / (self.diag[i] * self.diag[i]);
-            (0..5)
-                .map(|k| a[i][k] * b[i][k].into() * w / (self.scale[k] * self.scale[k]))
-                .sum::<f64>()
+            let w = self.weights(i);
+            (0..5).map(|k| a[i][k] * b[i][k].into() * w[k]).sum::<f64>()
         })
     }
 
@@ -190,11 +194,12 @@ impl Krylov {
                 .for_each(|(w, v)| *w = v.map(f64::from));
             precond(&self.w, &mut self.z);
             self.apply(s, ws);
-            // Modified Gram–Schmidt, repeated once when it cancelled most of w
+            // Classical Gram–Schmidt, repeated once when it cancelled most of w
             // (Daniel, Gragg, Kaufman & Stewart, Math. Comp. 30 (1976) 772–795: "twice
             // is enough"): against a single-precision basis one pass leaves w only
             // orthogonal to 10⁻⁷ of its original length, which a stagnating cycle's
-            // small ‖w‖ would amplify into a dependent basis.
+            // small ‖w‖ would amplify into a dependent basis. Each pass reads w and
+            // the basis once (modified Gram–Schmidt reads w j + 1 times).
             let w_norm = s.dot(&self.w, &self.w).sqrt();
             self.orthogonalize(s, j, &mut h);
             if s.dot(&self.w, &self.w).sqrt() < REORTHOGONALIZE * w_norm {
@@ -247,16 +252,27 @@ impl Krylov {
         (g[k_used].abs(), breakdown)
     }
 
-    /// w ← w − Σ_{i ≤ j} ⟨w, v_i⟩ v_i (modified Gram–Schmidt), the coefficients
-    /// added to column j of `h`.
+    /// w ← w − Σ_{i ≤ j} ⟨w, v_i⟩ v_i (one classical Gram–Schmidt pass), the
+    /// coefficients added to column j of `h`.
     fn orthogonalize(&mut self, s: &NewtonSystem, j: usize, h: &mut [Vec<f64>]) {
-        for (i, vi) in self.v[..=j].iter().enumerate() {
-            let hij = s.dot(&self.w, vi);
-            h[i][j] += hij;
-            self.w
-                .par_iter_mut()
-                .zip(vi.par_iter())
-                .for_each(|(w, v)| *w = std::array::from_fn(|k| w[k] - hij * f64::from(v[k])));
+        let (w, basis) = (&self.w, &self.v[..=j]);
+        let c = super::reduction::sums(w.len(), j + 1, |cell, acc| {
+            let wt = s.weights(cell);
+            for (a, v) in acc.iter_mut().zip(basis) {
+                *a += (0..5)
+                    .map(|k| w[cell][k] * f64::from(v[cell][k]) * wt[k])
+                    .sum::<f64>();
+            }
+        });
+        self.w.par_iter_mut().enumerate().for_each(|(cell, w)| {
+            for (ci, v) in c.iter().zip(basis) {
+                for k in 0..5 {
+                    w[k] -= ci * f64::from(v[cell][k]);
+                }
+            }
+        });
+        for (i, ci) in c.iter().enumerate() {
+            h[i][j] += ci;
         }
     }
 

@@ -17,6 +17,24 @@ pub fn sum(n: usize, f: impl Fn(usize) -> f64 + Sync) -> f64 {
     blocks.iter().sum()
 }
 
+/// The m sums Σ_{i < n} f(i)_l, l < m, where `f(i, acc)` adds item i's terms to
+/// `acc`; the same to the last bit on any number of threads.
+pub fn sums(n: usize, m: usize, f: impl Fn(usize, &mut [f64]) + Sync) -> Vec<f64> {
+    let blocks: Vec<Vec<f64>> = (0..n.div_ceil(BLOCK))
+        .into_par_iter()
+        .map(|b| {
+            let mut acc = vec![0.0; m];
+            (b * BLOCK..n.min((b + 1) * BLOCK)).for_each(|i| f(i, &mut acc));
+            acc
+        })
+        .collect();
+    let mut total = vec![0.0; m];
+    for b in &blocks {
+        total.iter_mut().zip(b).for_each(|(t, x)| *t += x);
+    }
+    total
+}
+
 #[cfg(test)]
 mod tests {
     /// Same bits on 1 and 2 threads, and equal to the serial sum within round-off.
@@ -34,5 +52,18 @@ mod tests {
         assert_eq!(on(1).to_bits(), on(2).to_bits());
         let serial: f64 = (0..n).map(f).sum();
         assert!((on(2) - serial).abs() < 1e-9 * serial.abs().max(1.0));
+    }
+
+    /// The vector sums: each component as its scalar sum, bit for bit.
+    #[test]
+    fn vector_sums_match_the_scalar_sums() {
+        let f = |i: usize| ((i as f64) * 0.37).sin() * 1e3;
+        let n = 50_001;
+        let v = super::sums(n, 2, |i, acc| {
+            acc[0] += f(i);
+            acc[1] += 2.0 * f(i);
+        });
+        assert_eq!(v[0].to_bits(), super::sum(n, f).to_bits());
+        assert_eq!(v[1].to_bits(), super::sum(n, |i| 2.0 * f(i)).to_bits());
     }
 }
