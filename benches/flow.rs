@@ -189,7 +189,7 @@ fn newton_parts(
         jacobian: &p.opt,
         u: p.u,
         res: &rhs,
-        res_is_base: true,
+        base: &rhs,
         time_diag: &time_diag,
         diag: &weight,
         scale,

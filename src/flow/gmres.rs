@@ -40,8 +40,6 @@ pub struct Krylov {
     z: Vec<Cons>,
     w: Vec<Cons>,
     perturbed: Vec<Cons>,
-    /// R(U) of the Jacobian's residual, the base of the differences.
-    base: Vec<Cons>,
     /// Arnoldi steps (preconditioned products) of the last solve.
     pub steps: usize,
 }
@@ -56,9 +54,9 @@ pub struct NewtonSystem<'a> {
     pub u: &'a [Cons],
     /// The right-hand side residual R(U) (any order).
     pub res: &'a [Cons],
-    /// `res` is the residual of `jacobian` at `u` (Newton), so that it is also the
-    /// base of the differences.
-    pub res_is_base: bool,
+    /// R(U) of the `jacobian` residual, the base of the differences (`res` itself
+    /// when the Jacobian is the full residual's).
+    pub base: &'a [Cons],
     /// V_i/Δt_i, and the cell weights D_i = V_i/Δt_i + ½ Σ λ|S| of the inner product.
     pub time_diag: &'a [f64],
     pub diag: &'a [f64],
@@ -95,7 +93,6 @@ impl Krylov {
             z: vec![[0.0; 5]; nc],
             w: vec![[0.0; 5]; nc],
             perturbed: vec![[0.0; 5]; nc],
-            base: vec![[0.0; 5]; nc],
             steps: 0,
         }
     }
@@ -104,7 +101,7 @@ impl Krylov {
     /// `precond(v, z)`: z = M⁻¹ v, in cycles of at most `dim` steps: GMRES(m)
     /// restarted from the true residual b − A ΔU (Saad 2003, Algorithm 6.11) up to
     /// `restarts` times while a cycle ends above `tol`. `ws` is the scratch of the
-    /// residual evaluations (it must not hold `s.res`). Returns the achieved relative
+    /// residual evaluations (it must hold neither `s.res` nor `s.base`). Returns the achieved relative
     /// residual of the linear system; `steps` counts the products of all cycles.
     pub fn solve(
         &mut self,
@@ -128,12 +125,6 @@ impl Krylov {
         }
         if !b_norm.is_finite() {
             return f64::NAN;
-        }
-        if s.res_is_base {
-            self.base.copy_from_slice(s.res);
-        } else {
-            residual(s.mesh, s.disc, s.gas, s.jacobian, s.u, ws);
-            self.base.copy_from_slice(&ws.residual);
         }
         let mut beta = b_norm;
         let mut rel = 1.0;
@@ -316,7 +307,7 @@ impl Krylov {
             .zip(s.u.par_iter().zip(z.par_iter()))
             .for_each(|(p, (u, z))| *p = std::array::from_fn(|k| u[k] + eps * z[k]));
         residual(s.mesh, s.disc, s.gas, s.jacobian, &self.perturbed, ws);
-        let (r1, r0) = (&ws.residual, &self.base);
+        let (r1, r0) = (&ws.residual, s.base);
         self.w.par_iter_mut().enumerate().for_each(|(c, w)| {
             *w = std::array::from_fn(|k| s.time_diag[c] * z[c][k] + (r1[c][k] - r0[c][k]) / eps)
         });

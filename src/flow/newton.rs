@@ -135,7 +135,7 @@ impl Stepper for NewtonStepper {
             jacobian: o,
             u,
             res: &self.rhs,
-            res_is_base: true,
+            base: &self.rhs,
             time_diag: &self.time_diag,
             diag: &self.weight,
             scale: cx.u_scale,

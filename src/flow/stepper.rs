@@ -59,6 +59,7 @@ pub fn for_scheme(
             time_diag: vec![0.0; nc],
             krylov: Krylov::new(mesh, num.krylov_dim),
             scratch: Workspace::new(mesh),
+            base: vec![[0.0; 5]; nc],
         }),
         TimeScheme::Rk4 => Box::new(Rk4Stepper {
             diag: vec![0.0; nc],
@@ -168,6 +169,8 @@ pub struct GmresStepper {
     /// The Krylov products' residual evaluations: the LU-SGS preconditioner reads
     /// the face spectral radii of R(U) in the driver's workspace throughout.
     scratch: Workspace,
+    /// R₁(U) of the Jacobian's residual (defect correction: not R(U)).
+    base: Vec<Cons>,
 }
 
 impl Stepper for GmresStepper {
@@ -181,6 +184,8 @@ impl Stepper for GmresStepper {
             freeze_limiter: false,
             ..*cx.opt
         };
+        residual(cx.mesh, cx.disc, cx.gas, &jac, u, &mut self.scratch);
+        self.base.copy_from_slice(&self.scratch.residual);
         let sys = NewtonSystem {
             mesh: cx.mesh,
             disc: cx.disc,
@@ -188,7 +193,7 @@ impl Stepper for GmresStepper {
             jacobian: &jac,
             u,
             res: &ws.residual,
-            res_is_base: false,
+            base: &self.base,
             time_diag: &self.time_diag,
             diag: &lu.diag,
             scale: cx.u_scale,
