@@ -64,8 +64,11 @@ fn flow_verb_writes_the_files_and_the_json_contract() {
         );
     }
     let res = std::fs::read_to_string(out.join("residuals.csv")).unwrap();
-    // The shipped columns first; linear_iterations was appended later.
-    assert!(res.starts_with("iteration,residual,residual_drop,cfl,cd,linear_iterations\n"));
+    // The shipped columns first; linear_iterations and linear_residual were
+    // appended later.
+    assert!(res.starts_with(
+        "iteration,residual,residual_drop,cfl,cd,linear_iterations,linear_residual\n"
+    ));
     assert!(j["linear_iterations"].as_u64().is_some());
     assert_eq!(
         res.lines().count(),

@@ -126,6 +126,32 @@ fn krylov_restarts_recover_a_truncated_newton_step() {
     }
 }
 
+/// SLAU2, the least dissipative flux here, converges the second-order equations
+/// of the coarse rod from its grid-sequenced start once a failed linear solve cuts
+/// the CFL (it stalled at 4.5e-4 at CFL 10⁶ before). Measured: 132 iterations to
+/// 8.7e-11 (after 201 on the 3 780-cell level), C_D 1.25228. Its C_D depends on the
+/// state at which the limiter froze by ≈ 4e-4 relative (1.25226–1.25281 in runs
+/// with other CFL histories), so it is checked against the same independent bounds
+/// as Rusanov's, not to a digit. About a minute on 2 cores: `--ignored`.
+#[test]
+#[ignore]
+fn slau2_coarse_rod_converges_at_second_order() {
+    let (mut case, _) = coarse();
+    case.spec.flow.flux = aerorod::flow::FluxScheme::Slau2;
+    case.spec.flow.residual_drop = 1e-10;
+    case.spec.flow.cd_tolerance = 0.0;
+    case.spec.flow.max_iterations = 250;
+    let problem = FlowProblem::new(&case).expect("flow problem");
+    let (r, _) = problem.solve_cold(&case, &mut |_| {}).expect("flow");
+    let cd = r.forces.as_ref().map_or(f64::NAN, |f| f.coefficients.CD);
+    eprintln!(
+        "SLAU2 coarse: {} iterations, drop {:.2e}, CD {cd:.6}",
+        r.iterations, r.residual_drop
+    );
+    assert_eq!(r.stop, StopReason::ResidualDrop);
+    assert!(cd > 0.95 * 1.2077 && cd < 1.05 * (1.2077 + 0.052));
+}
+
 /// Grid sequencing is for the Euler model: a viscous case on the same built-in
 /// mesh starts cold (a carried boundary layer stalls Newton, docs/flow.md), and
 /// `grid_sequencing = false` turns it off for Euler.

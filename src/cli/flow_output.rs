@@ -55,6 +55,7 @@ pub fn write_all(
         "cfl",
         "cd",
         "linear_iterations",
+        "linear_residual",
     ]);
     for h in &r.history {
         res.push(vec![
@@ -64,6 +65,7 @@ pub fn write_all(
             h.cfl,
             h.cd,
             h.linear_iterations as f64,
+            h.linear_residual,
         ]);
     }
     let path = out.join("residuals.csv");

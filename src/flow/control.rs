@@ -92,7 +92,9 @@ impl Handover {
 /// divergence. With `ser`, switched evolution relaxation (Mulder & van Leer, J.
 /// Comput. Phys. 59 (1985) 232–246): CFL ← CFL · cfl_growth · r, r = ‖R_prev‖/‖R‖
 /// (the factor bounded to [0.1, `SER_MAX_FACTOR`]), so that the CFL follows the
-/// residual's fall to its Newton limit.
+/// residual's fall to its Newton limit; but it halves whenever the step's linear
+/// solve failed (ended above [`LINEAR_FAILURE`]), because such a step is no Newton
+/// step and a smaller pseudo-time step makes the next system easier.
 #[derive(Debug, Clone, Copy)]
 pub struct Cfl {
     pub cfl: f64,
@@ -104,6 +106,13 @@ pub struct Cfl {
 
 /// Largest CFL growth per iteration of the SER controller.
 const SER_MAX_FACTOR: f64 = 4.0;
+
+/// A linear solve that leaves more than this fraction of its residual has failed.
+/// Without the cut, SLAU2 on the coarse paper rod (second order, to 1e-10) climbed
+/// to CFL 10⁶ while GMRES(30) ended at 0.95–0.99 relative and stalled at 4.5e-4;
+/// with it, it converges (thresholds 0.5 / 0.7 / 0.9: 272 / 132 / 147 iterations).
+/// Rusanov's solves end at ≤ 0.3 there and never trigger it.
+const LINEAR_FAILURE: f64 = 0.7;
 
 impl Cfl {
     pub fn new(start: f64, cap: f64, ser: bool) -> Self {
@@ -148,9 +157,13 @@ impl Cfl {
         self.prev_norm = f64::INFINITY;
     }
 
-    /// The CFL of the next iteration after one with residual norm `norm`.
-    pub fn update(&mut self, num: &Numerics, norm: f64) {
-        self.cfl = if self.ser {
+    /// The CFL of the next iteration after one with residual norm `norm` whose
+    /// linear solve (if any) reached the relative residual `linear`.
+    pub fn update(&mut self, num: &Numerics, norm: f64, linear: Option<f64>) {
+        let failed = linear.is_some_and(|l| l.is_nan() || l > LINEAR_FAILURE);
+        self.cfl = if self.ser && failed {
+            (0.5 * self.cfl).clamp(num.cfl_start.min(self.cap), self.cap)
+        } else if self.ser {
             let r = if self.prev_norm.is_finite() {
                 self.prev_norm / norm
             } else {
@@ -280,6 +293,30 @@ mod tests {
         let g = |k: usize| Vec3::new(0.05 * (1.0 + 1e-7 * k as f64), 0.0, 1e-3);
         let stops: Vec<bool> = (0..4).map(|k| s.push(g(k))).collect();
         assert_eq!(stops, [false, false, true, true]);
+    }
+
+    /// SER grows the CFL with the residual's fall, but a failed linear solve halves
+    /// it whatever the residual did, and a solve that met its target leaves SER alone.
+    #[test]
+    fn failed_linear_solve_halves_the_cfl() {
+        let num = Numerics::default();
+        let mut c = Cfl::new(100.0, 1e6, true);
+        c.update(&num, 1.0, Some(0.2));
+        c.update(&num, 0.5, Some(0.2));
+        // No history on the first update (r = 1), then r = 2.
+        let grown = 100.0 * num.cfl_growth * (num.cfl_growth * 2.0);
+        assert!((c.cfl - grown).abs() < 1e-9 * grown);
+        c.update(&num, 0.25, Some(0.95));
+        assert!((c.cfl - 0.5 * grown).abs() < 1e-9 * grown);
+        // Not below cfl_start.
+        for _ in 0..40 {
+            c.update(&num, 0.25, Some(f64::NAN));
+        }
+        assert_eq!(c.cfl, num.cfl_start);
+        // LU-SGS's law ignores it (no SER).
+        let mut l = Cfl::new(10.0, 50.0, false);
+        l.update(&num, 1.0, Some(0.99));
+        assert!((l.cfl - 10.0 * num.cfl_growth).abs() < 1e-12);
     }
 
     /// A restart restores U and ν̃ alike (the runaway-residual branch once restored

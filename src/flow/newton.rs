@@ -35,6 +35,8 @@ pub struct NewtonStepper {
     kappa: Vec<f64>,
     krylov: Krylov,
     forcing: Forcing,
+    /// The relative residual of the last linear solve.
+    linear_residual: Option<f64>,
 }
 
 /// The Eisenstat–Walker forcing term, the relative tolerance of each linear solve
@@ -95,6 +97,7 @@ impl NewtonStepper {
             kappa: vec![0.0; mesh.n_faces()],
             krylov: Krylov::new(mesh, krylov_dim),
             forcing: Forcing::new(),
+            linear_residual: None,
         }
     }
 }
@@ -154,6 +157,7 @@ impl Stepper for NewtonStepper {
             &mut self.du,
             &mut precond,
         );
+        self.linear_residual = Some(rel);
         if rel.is_nan() {
             return Some(0);
         }
@@ -162,6 +166,10 @@ impl Stepper for NewtonStepper {
 
     fn linear_iterations(&self) -> usize {
         self.krylov.steps
+    }
+
+    fn linear_residual(&self) -> Option<f64> {
+        self.linear_residual
     }
 }
 

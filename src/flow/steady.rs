@@ -61,6 +61,8 @@ pub struct IterationRecord {
     pub cd: f64,
     /// Krylov steps of this iteration's linear solve (0 for LU-SGS and RK4).
     pub linear_iterations: usize,
+    /// The relative residual that solve reached (NaN without a Krylov solve).
+    pub linear_residual: f64,
 }
 
 /// The converged (or last) solution with its loads and history.
@@ -343,6 +345,7 @@ fn march(
             cfl: cfl.cfl,
             cd: cd.unwrap_or(f64::NAN),
             linear_iterations: 0,
+            linear_residual: f64::NAN,
         });
         progress(&Progress {
             iteration: iterations,
@@ -378,8 +381,10 @@ fn march(
         };
         let active = startup.as_mut().unwrap_or(&mut stepper);
         let bad = active.step(&cx, &mut u, &mut ws);
+        let linear = active.linear_residual();
         if let Some(h) = history.last_mut() {
             h.linear_iterations = active.linear_iterations();
+            h.linear_residual = linear.unwrap_or(f64::NAN);
         }
         if let (Some(sa), None) = (&mut sa, bad) {
             sa.update(mesh, &pb.disc, num.sgs_sweeps, &mut ws.nu_tilde);
@@ -392,7 +397,7 @@ fn march(
             settled.clear();
             continue;
         }
-        cfl.update(num, norm);
+        cfl.update(num, norm, linear);
     }
     if stop == StopReason::MaxIterations {
         // The last step's state was not evaluated (and the Newton products leave a

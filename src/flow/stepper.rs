@@ -41,6 +41,11 @@ pub trait Stepper {
     fn linear_iterations(&self) -> usize {
         0
     }
+
+    /// The relative residual its last linear solve reached (None: no Krylov solve).
+    fn linear_residual(&self) -> Option<f64> {
+        None
+    }
 }
 
 /// The stepper of `scheme`.
