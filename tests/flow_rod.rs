@@ -128,8 +128,8 @@ fn krylov_restarts_recover_a_truncated_newton_step() {
 
 /// SLAU2, the least dissipative flux here, converges the second-order equations
 /// of the coarse rod from its grid-sequenced start once a failed linear solve cuts
-/// the CFL (it stalled at 4.5e-4 at CFL 10⁶ before). Measured: 132 iterations to
-/// 8.7e-11 (after 201 on the 3 780-cell level), C_D 1.25228. Its C_D depends on the
+/// the CFL (it stalled at 4.5e-4 at CFL 10⁶ before). Measured: 147 iterations to
+/// 4.9e-11 (after 201 on the 3 780-cell level), C_D 1.25281. Its C_D depends on the
 /// state at which the limiter froze by ≈ 4e-4 relative (1.25226–1.25281 in runs
 /// with other CFL histories), so it is checked against the same independent bounds
 /// as Rusanov's, not to a digit. About a minute on 2 cores: `--ignored`.

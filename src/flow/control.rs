@@ -94,7 +94,8 @@ impl Handover {
 /// (the factor bounded to [0.1, `SER_MAX_FACTOR`]), so that the CFL follows the
 /// residual's fall to its Newton limit; but it halves whenever the step's linear
 /// solve failed (ended above [`LINEAR_FAILURE`]), because such a step is no Newton
-/// step and a smaller pseudo-time step makes the next system easier.
+/// step and a smaller pseudo-time step makes the next system easier. The cut stops
+/// at `cfl_max`, the CFL the LU-SGS start-up marched at.
 #[derive(Debug, Clone, Copy)]
 pub struct Cfl {
     pub cfl: f64,
@@ -110,9 +111,11 @@ const SER_MAX_FACTOR: f64 = 4.0;
 /// A linear solve that leaves more than this fraction of its residual has failed.
 /// Without the cut, SLAU2 on the coarse paper rod (second order, to 1e-10) climbed
 /// to CFL 10⁶ while GMRES(30) ended at 0.95–0.99 relative and stalled at 4.5e-4;
-/// with it, it converges (thresholds 0.5 / 0.7 / 0.9: 272 / 132 / 147 iterations).
-/// Rusanov's solves end at ≤ 0.3 there and never trigger it.
-const LINEAR_FAILURE: f64 = 0.7;
+/// with it, it converges (thresholds 0.5 / 0.7 / 0.8 / 0.9: 272 / 132 / 170 / 147
+/// iterations). The SA flat plate of `tests/flow_sa_plate.rs` no longer converges
+/// with 0.7 or 0.8 (431 iterations with 0.9, 414 without the cut). Rusanov's solves
+/// on the rod end at ≤ 0.3.
+const LINEAR_FAILURE: f64 = 0.9;
 
 impl Cfl {
     pub fn new(start: f64, cap: f64, ser: bool) -> Self {
@@ -162,7 +165,7 @@ impl Cfl {
     pub fn update(&mut self, num: &Numerics, norm: f64, linear: Option<f64>) {
         let failed = linear.is_some_and(|l| l.is_nan() || l > LINEAR_FAILURE);
         self.cfl = if self.ser && failed {
-            (0.5 * self.cfl).clamp(num.cfl_start.min(self.cap), self.cap)
+            (0.5 * self.cfl).clamp(num.cfl_max.min(self.cap), self.cap)
         } else if self.ser {
             let r = if self.prev_norm.is_finite() {
                 self.prev_norm / norm
@@ -308,11 +311,11 @@ mod tests {
         assert!((c.cfl - grown).abs() < 1e-9 * grown);
         c.update(&num, 0.25, Some(0.95));
         assert!((c.cfl - 0.5 * grown).abs() < 1e-9 * grown);
-        // Not below cfl_start.
+        // Not below the LU-SGS cap cfl_max.
         for _ in 0..40 {
             c.update(&num, 0.25, Some(f64::NAN));
         }
-        assert_eq!(c.cfl, num.cfl_start);
+        assert_eq!(c.cfl, num.cfl_max);
         // LU-SGS's law ignores it (no SER).
         let mut l = Cfl::new(10.0, 50.0, false);
         l.update(&num, 1.0, Some(0.99));
