@@ -19,6 +19,13 @@ use aerorod::problem::flow::flow_settings;
 use aerorod::problem::patches::PatchTable;
 use aerorod::problem::FlowProblem;
 
+/// Independent bounds on the rod's C_D (docs/references.md): at least the
+/// modified-Newtonian forebody drag of the cylinder less 5 % (end relief on a
+/// finite rod), at most that plus the vacuum base limit 2/(γM²) = 0.052 plus 5 %.
+fn within_independent_bounds(cd: f64) -> bool {
+    cd > 0.95 * 1.2077 && cd < 1.05 * (1.2077 + 0.052)
+}
+
 fn coarse() -> (Case, FluidMesh) {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/profiled-rod");
     let case = Case::load(&dir).expect("paper case");
@@ -149,7 +156,7 @@ fn slau2_coarse_rod_converges_at_second_order() {
         r.iterations, r.residual_drop
     );
     assert_eq!(r.stop, StopReason::ResidualDrop);
-    assert!(cd > 0.95 * 1.2077 && cd < 1.05 * (1.2077 + 0.052));
+    assert!(within_independent_bounds(cd), "C_D = {cd}");
 }
 
 /// Grid sequencing is for the Euler model: a viscous case on the same built-in
@@ -199,10 +206,7 @@ fn coarse_rod_drag_coefficient() {
     // case's stop (drop 1e-6 or C_D steady to 1e-5) leaves C_D within ≈ 1e-5 of it;
     // 0.1 % catches any change of the discretisation (the coarse–medium change is 1 %).
     assert!((c.CD / 1.241564 - 1.0).abs() < 1e-3, "C_D = {}", c.CD);
-    // Independent bounds (docs/references.md): at least the modified-Newtonian forebody
-    // drag of the cylinder less 5 % (end relief on a finite rod), at most that plus
-    // the vacuum base limit 2/(γM²) = 0.052 plus 5 %.
-    assert!(c.CD > 0.95 * 1.2077 && c.CD < 1.05 * (1.2077 + 0.052));
+    assert!(within_independent_bounds(c.CD), "C_D = {}", c.CD);
     // Half model: the side force vanishes; the load is almost purely normal.
     assert_eq!(f.force.y, 0.0);
     assert!(c.CA.abs() < 0.05 * c.CN);
