@@ -46,7 +46,7 @@ impl Phases {
 
     /// Records the residual drop of the last evaluation: once the last phase's
     /// residual has stalled (not halved for [`Self::STALL`] iterations) below
-    /// `limiter_freeze_drop`, the limiter (and HLLC's shock sensor) stay frozen.
+    /// `limiter_freeze_drop`, the limiter (and the shock sensor) stay frozen.
     /// Near convergence their switches can chatter and stall Newton (HLLC on the
     /// coarse rod: 15 iterations at 1.2e-6 until the iteration rule froze them);
     /// frozen early, at 6e-4 while the shock still moved, HLLC did not converge. A

@@ -111,7 +111,7 @@ impl BlockMatrix {
     }
 
     /// Assembles V/Δt + ∂R₁/∂U at `u` for `flux`: `time_diag[i]` = V_i/Δt_i,
-    /// `omega` the cells' shock sensor (held fixed: HLLC's anti-diffusion control). With
+    /// `omega` the cells' shock sensor (held fixed: the anti-diffusion control). With
     /// `viscous_kappa` (per face, viscous models) it adds the thin-layer diffusion
     /// approximation of the viscous flux Jacobian, F_v,f ≈ −κ_f D (U_j − U_i) out of
     /// cell i with D = diag(0, 1, 1, 1, 1) (momentum and energy diffuse, mass does

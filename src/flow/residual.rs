@@ -40,8 +40,8 @@ pub struct Workspace {
     pub ghost: Vec<Prim>,
     pub grad: Vec<[Vec3; 5]>,
     pub phi: Vec<[f64; 5]>,
-    /// Pressure sensor ω per cell (HLLC's anti-diffusion control; 1 for the other
-    /// fluxes), frozen with the limiter.
+    /// Pressure sensor ω per cell (the anti-diffusion control of HLLC and AUSM+-up;
+    /// 1 for the other fluxes), frozen with the limiter.
     pub shock_sensor: Vec<f64>,
     /// F̂_f |S_f| per face.
     pub face_flux: Vec<Cons>,

@@ -1,5 +1,5 @@
-//! The multidimensional pressure sensor of the HLLC anti-diffusion control
-//! ([`super::flux::hllc`]): per cell ω_i = min over its faces of p_min/p_max of the
+//! The multidimensional pressure sensor of the anti-diffusion control of HLLC and
+//! AUSM+-up ([`super::flux::towards_hll`]): per cell ω_i = min over its faces of p_min/p_max of the
 //! two sides (ghosts on the boundary), per face ω_f = min(ω_o, ω_n). ω = 1 in
 //! uniform flow and falls towards p₁/p₂ in a shock, also on the faces that lie
 //! along the shock, whose own pressure jump is small: the ones where the carbuncle

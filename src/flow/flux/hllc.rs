@@ -1,6 +1,6 @@
 //! HLLC flux (Toro, Spruce & Speares, Shock Waves 4 (1994) 25–34,
-//! doi:10.1007/BF01414629), with Einfeldt's (Roe-averaged) wave-speed estimates
-//! S_L = min(uₙL − c_L, ũₙ − c̃), S_R = max(uₙR + c_R, ũₙ + c̃) and the contact speed
+//! doi:10.1007/BF01414629), with Einfeldt's wave-speed estimates (as HLL's) and the
+//! contact speed
 //! S* = [p_R − p_L + ρ_L uₙL (S_L − uₙL) − ρ_R uₙR (S_R − uₙR)] / [ρ_L (S_L − uₙL) − ρ_R (S_R − uₙR)]
 //! (Toro, Riemann Solvers, 3rd ed., Eqs. 10.37–10.39),
 //! with anti-diffusion control at shocks, after HLLC-ADC (Simon & Mandal, J. Comput.
@@ -14,35 +14,16 @@
 //! first-order start to a negative pressure, while the convex blend of the two
 //! positive fluxes converges, so all five components are scaled.
 
+use super::hll::{einfeldt_speeds, towards_hll};
 use crate::flow::gas::{Cons, Gas, Prim};
 use crate::Vec3;
-
-/// f = ω³ from the multidimensional pressure sensor ω = min p_min/p_max over the
-/// faces of both cells of a face (ω = 1 in uniform flow; across the rod's Mach 5.25
-/// bow shock ω ≈ 0.03 … 0.3, so f ≈ 3·10⁻⁵ … 3·10⁻²: HLL there).
-#[inline]
-pub fn antidiffusion_weight(omega: f64) -> f64 {
-    omega.clamp(0.0, 1.0).powi(3)
-}
 
 /// HLLC flux per unit area; `n` is the unit normal from L to R; `weight` the
 /// anti-diffusion weight f: F_HLL + f (F_HLLC − F_HLL) (1: plain HLLC, 0: HLL).
 #[inline]
 pub fn hllc(gas: &Gas, l: &Prim, r: &Prim, n: &Vec3, weight: f64) -> Cons {
     let (unl, unr) = (l.vel.dot(n), r.vel.dot(n));
-    let (cl, cr) = (gas.sound_speed(l), gas.sound_speed(r));
-    let (hl, hr) = (gas.total_enthalpy(l), gas.total_enthalpy(r));
-    // Roe averages.
-    let (sl_, sr_) = (l.rho.sqrt(), r.rho.sqrt());
-    let wgt = 1.0 / (sl_ + sr_);
-    let vel = (l.vel * sl_ + r.vel * sr_) * wgt;
-    let h = (hl * sl_ + hr * sr_) * wgt;
-    let c = (gas.gm1 * (h - 0.5 * vel.norm_squared()))
-        .max(1e-300)
-        .sqrt();
-    let un = vel.dot(n);
-    let s_l = (unl - cl).min(un - c);
-    let s_r = (unr + cr).max(un + c);
+    let (s_l, s_r) = einfeldt_speeds(gas, l, r, n);
     if s_l >= 0.0 {
         return gas.normal_flux(l, n);
     }
@@ -71,14 +52,5 @@ pub fn hllc(gas: &Gas, l: &Prim, r: &Prim, n: &Vec3, weight: f64) -> Cons {
         fac * e_star,
     ];
     let f_hllc: Cons = std::array::from_fn(|k| f[k] + s_k * (u_star[k] - u[k]));
-    if weight >= 1.0 {
-        return f_hllc;
-    }
-    // F_HLL = [S_R F_L − S_L F_R + S_L S_R (U_R − U_L)] / (S_R − S_L); A = F_HLLC − F_HLL.
-    let (fl, fr) = (gas.normal_flux(l, n), gas.normal_flux(r, n));
-    let (ul, ur) = (gas.to_cons(l), gas.to_cons(r));
-    let inv = 1.0 / (s_r - s_l);
-    let f_hll: Cons =
-        std::array::from_fn(|k| (s_r * fl[k] - s_l * fr[k] + s_l * s_r * (ur[k] - ul[k])) * inv);
-    std::array::from_fn(|k| f_hll[k] + weight * (f_hllc[k] - f_hll[k]))
+    towards_hll(gas, l, r, n, f_hllc, weight)
 }

@@ -7,12 +7,14 @@
 //! face frame, solving the 1-D problem and rotating back.
 
 mod ausm_plus_up;
+mod hll;
 mod hllc;
 mod rusanov;
 mod slau2;
 
 pub use ausm_plus_up::ausm_plus_up;
-pub use hllc::{antidiffusion_weight, hllc};
+pub use hll::{antidiffusion_weight, hll, towards_hll};
+pub use hllc::hllc;
 pub use rusanov::rusanov;
 pub use slau2::slau2;
 
@@ -24,7 +26,11 @@ use crate::Vec3;
 /// The flux scheme (`[flow] flux`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
 pub enum FluxScheme {
-    /// AUSM+-up (Liou, JCP 214 (2006) 137–170).
+    /// AUSM+-up (Liou, JCP 214 (2006) 137–170), blended towards HLL where the pressure
+    /// sensor sees a shock (the control of `Hllc`): plain, its first-order stagnation
+    /// pressure on the rod was 3–5 % above pitot; controlled, within 0–3 %, and its
+    /// first-order solve converges in half the iterations. At second order it still
+    /// limit-cycles (docs/flow.md).
     #[serde(rename = "ausm+up")]
     AusmPlusUp,
     /// HLLC (Toro, Spruce & Speares, Shock Waves 4 (1994) 25–34), blended towards HLL
@@ -63,12 +69,15 @@ impl FluxScheme {
 
     /// F̂(U_L, U_R; n) per unit area; `n` is a unit normal from L to R.
     /// `mach_inf` is the free-stream Mach number (AUSM+-up's cut-off M_∞), `omega`
-    /// the face's pressure sensor ω ∈ (0, 1] ([`crate::flow::shock_sensor`]; HLLC's
-    /// anti-diffusion control, 1: no shock).
+    /// the face's pressure sensor ω ∈ (0, 1] ([`crate::flow::shock_sensor`]; the
+    /// anti-diffusion control of HLLC and AUSM+-up, 1: no shock).
     #[inline]
     pub fn flux(self, gas: &Gas, l: &Prim, r: &Prim, n: &Vec3, mach_inf: f64, omega: f64) -> Cons {
         match self {
-            Self::AusmPlusUp => ausm_plus_up(gas, l, r, n, mach_inf),
+            Self::AusmPlusUp => {
+                let full = ausm_plus_up(gas, l, r, n, mach_inf);
+                towards_hll(gas, l, r, n, full, antidiffusion_weight(omega))
+            }
             Self::Hllc => hllc(gas, l, r, n, antidiffusion_weight(omega)),
             Self::Rusanov => rusanov(gas, l, r, n),
             Self::Slau2 => slau2(gas, l, r, n),
@@ -77,7 +86,7 @@ impl FluxScheme {
 
     /// Whether the flux reads the shock sensor ω (else it need not be computed).
     pub fn uses_shock_sensor(self) -> bool {
-        self == Self::Hllc
+        matches!(self, Self::Hllc | Self::AusmPlusUp)
     }
 
     /// λ of a mirror face (wall, symmetry) in units of (|u| + c)|S|, for the implicit
@@ -131,10 +140,16 @@ mod tests {
         ]
     }
 
-    /// Every flux, and HLLC also with its anti-diffusion partly and fully off.
+    /// Every flux, and the controlled ones also with their anti-diffusion partly and
+    /// fully off.
     fn schemes() -> Vec<(FluxScheme, f64)> {
         let mut v: Vec<_> = FluxScheme::ALL.iter().map(|&s| (s, 1.0)).collect();
-        v.extend([(FluxScheme::Hllc, 0.6), (FluxScheme::Hllc, 0.0)]);
+        for s in FluxScheme::ALL
+            .into_iter()
+            .filter(|s| s.uses_shock_sensor())
+        {
+            v.extend([(s, 0.6), (s, 0.0)]);
+        }
         v
     }
 
@@ -256,11 +271,12 @@ mod tests {
         }
     }
 
-    /// At a full shock (ω → 0) the controlled HLLC is the HLL flux of Harten, Lax &
-    /// van Leer (SIAM Rev. 25 (1983) 35–61) with the same wave speeds, written out
-    /// here on its own; in between it is the convex blend f F_HLLC + (1 − f) F_HLL.
+    /// At a full shock (ω → 0) the controlled HLLC and AUSM+-up are the HLL flux of
+    /// Harten, Lax & van Leer (SIAM Rev. 25 (1983) 35–61) with Einfeldt's wave speeds,
+    /// written out here on its own; in between each is the convex blend
+    /// f F + (1 − f) F_HLL.
     #[test]
-    fn controlled_hllc_is_hll_at_a_shock_and_blends_between() {
+    fn controlled_fluxes_are_hll_at_a_shock_and_blend_between() {
         let g = gas();
         let (l, r) = (
             state(1.225, [1787.6, 30.0, 0.0], 101325.0),
@@ -282,11 +298,22 @@ mod tests {
             });
             f
         };
-        let at = |omega: f64| FluxScheme::Hllc.flux(&g, &l, &r, &n, 5.25, omega);
-        assert!(close(&at(0.0), &hll, 1e-12), "{:?} != {hll:?}", at(0.0));
-        let (full, w) = (at(1.0), antidiffusion_weight(0.7));
-        let blend: Cons = std::array::from_fn(|k| w * full[k] + (1.0 - w) * hll[k]);
-        assert!(close(&at(0.7), &blend, 1e-12));
-        assert!((w - 0.343).abs() < 1e-12);
+        let controlled: Vec<_> = FluxScheme::ALL
+            .into_iter()
+            .filter(|s| s.uses_shock_sensor())
+            .collect();
+        assert_eq!(controlled, [FluxScheme::AusmPlusUp, FluxScheme::Hllc]);
+        for s in controlled {
+            let at = |omega: f64| s.flux(&g, &l, &r, &n, 5.25, omega);
+            assert!(
+                close(&at(0.0), &hll, 1e-12),
+                "{s}: {:?} != {hll:?}",
+                at(0.0)
+            );
+            let (full, w) = (at(1.0), antidiffusion_weight(0.7));
+            let blend: Cons = std::array::from_fn(|k| w * full[k] + (1.0 - w) * hll[k]);
+            assert!(close(&at(0.7), &blend, 1e-12), "{s}: not the blend");
+            assert!((w - 0.343).abs() < 1e-12);
+        }
     }
 }

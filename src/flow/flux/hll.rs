@@ -1,0 +1,65 @@
+//! HLL flux (Harten, Lax & van Leer, SIAM Rev. 25 (1983) 35–61) with Einfeldt's
+//! (Roe-averaged) wave-speed estimates, and the anti-diffusion control that blends a
+//! less dissipative flux towards it at shocks (after HLLC-ADC, Simon & Mandal,
+//! J. Comput. Phys. 378 (2019) 477–496).
+//!
+//! F_HLL = [S_R F_L − S_L F_R + S_L S_R (U_R − U_L)] / (S_R − S_L) for S_L < 0 < S_R,
+//! the upwind exact flux otherwise; S_L = min(uₙL − c_L, ũₙ − c̃),
+//! S_R = max(uₙR + c_R, ũₙ + c̃) (Toro, Riemann Solvers, 3rd ed., Eqs. 10.21, 10.52).
+
+use crate::flow::gas::{Cons, Gas, Prim};
+use crate::Vec3;
+
+/// f = ω³ from the multidimensional pressure sensor ω = min p_min/p_max over the
+/// faces of both cells of a face (ω = 1 in uniform flow; across the rod's Mach 5.25
+/// bow shock ω ≈ 0.03 … 0.3, so f ≈ 3·10⁻⁵ … 3·10⁻²: HLL there).
+#[inline]
+pub fn antidiffusion_weight(omega: f64) -> f64 {
+    omega.clamp(0.0, 1.0).powi(3)
+}
+
+/// Einfeldt's wave-speed estimates (S_L, S_R) for the face with unit normal `n`.
+#[inline]
+pub(super) fn einfeldt_speeds(gas: &Gas, l: &Prim, r: &Prim, n: &Vec3) -> (f64, f64) {
+    let (cl, cr) = (gas.sound_speed(l), gas.sound_speed(r));
+    let (hl, hr) = (gas.total_enthalpy(l), gas.total_enthalpy(r));
+    let (sl, sr) = (l.rho.sqrt(), r.rho.sqrt());
+    let wgt = 1.0 / (sl + sr);
+    let vel = (l.vel * sl + r.vel * sr) * wgt;
+    let h = (hl * sl + hr * sr) * wgt;
+    let c = (gas.gm1 * (h - 0.5 * vel.norm_squared()))
+        .max(1e-300)
+        .sqrt();
+    let un = vel.dot(n);
+    (
+        (l.vel.dot(n) - cl).min(un - c),
+        (r.vel.dot(n) + cr).max(un + c),
+    )
+}
+
+/// HLL flux per unit area; `n` is the unit normal from L to R.
+#[inline]
+pub fn hll(gas: &Gas, l: &Prim, r: &Prim, n: &Vec3) -> Cons {
+    let (s_l, s_r) = einfeldt_speeds(gas, l, r, n);
+    if s_l >= 0.0 {
+        return gas.normal_flux(l, n);
+    }
+    if s_r <= 0.0 {
+        return gas.normal_flux(r, n);
+    }
+    let (fl, fr) = (gas.normal_flux(l, n), gas.normal_flux(r, n));
+    let (ul, ur) = (gas.to_cons(l), gas.to_cons(r));
+    let inv = 1.0 / (s_r - s_l);
+    std::array::from_fn(|k| (s_r * fl[k] - s_l * fr[k] + s_l * s_r * (ur[k] - ul[k])) * inv)
+}
+
+/// F_HLL + f (F − F_HLL): the flux `full` with its anti-diffusive part F − F_HLL
+/// scaled by the weight f ∈ [0, 1] (1: `full` itself, HLL not evaluated).
+#[inline]
+pub fn towards_hll(gas: &Gas, l: &Prim, r: &Prim, n: &Vec3, full: Cons, weight: f64) -> Cons {
+    if weight >= 1.0 {
+        return full;
+    }
+    let f_hll = hll(gas, l, r, n);
+    std::array::from_fn(|k| f_hll[k] + weight * (full[k] - f_hll[k]))
+}
