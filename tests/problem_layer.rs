@@ -79,8 +79,24 @@ fn a_minimal_case_gets_the_documented_flow_defaults() {
     let n = Numerics::default();
     let d = FlowSpec::default();
     assert_eq!(
-        (d.order, d.time_scheme, d.cfl, d.cfl_start, d.cfl_growth),
-        (n.order, n.time_scheme, n.cfl_max, n.cfl_start, n.cfl_growth)
+        (d.order, d.time_scheme, d.cfl, d.cfl_start),
+        (n.order, n.time_scheme, n.cfl_max, n.cfl_start)
+    );
+    // Left out, the start-up keys take the model's defaults.
+    let resolved = d.numerics(1.0);
+    assert_eq!(
+        (resolved.cfl_growth, resolved.startup_iterations),
+        (n.cfl_growth, n.startup_iterations)
+    );
+    let viscous = FlowSpec {
+        model: aerorod::flow::FlowModel::RansSa,
+        ..FlowSpec::default()
+    }
+    .numerics(1.0);
+    let v = Numerics::viscous_defaults();
+    assert_eq!(
+        (viscous.cfl_growth, viscous.startup_iterations),
+        (v.cfl_growth, v.startup_iterations)
     );
     assert_eq!(
         (d.limiter_k, d.limiter_freeze, d.max_iterations, d.cd_window),

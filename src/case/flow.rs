@@ -31,9 +31,10 @@ pub struct FlowSpec {
     pub time_scheme: TimeScheme,
     /// CFL cap of the implicit schemes.
     pub cfl: f64,
-    /// Initial CFL and its growth factor per iteration (≥ 1).
+    /// Initial CFL and its growth factor per iteration (≥ 1; default 1.1, 1.5 for
+    /// the viscous models).
     pub cfl_start: f64,
-    pub cfl_growth: f64,
+    pub cfl_growth: Option<f64>,
     /// CFL of the explicit RK4 scheme.
     pub cfl_explicit: f64,
     /// Venkatakrishnan limiter K; the threshold uses the mean rod diameter as length.
@@ -56,9 +57,10 @@ pub struct FlowSpec {
     /// `time_scheme = "newton"`: Newton takes over from LU-SGS once the second-order
     /// residual has fallen to this fraction of its peak (1: at once).
     pub newton_switch: f64,
-    /// Most iterations of the Rusanov first-order start, and of the chosen flux at
-    /// first order; each start phase also ends at a residual drop of `phase_drop`.
-    pub startup_iterations: usize,
+    /// Most iterations of the Rusanov first-order start (default 200, 60 for the
+    /// viscous models), and of the chosen flux at first order; each start phase also
+    /// ends at a residual drop of `phase_drop`.
+    pub startup_iterations: Option<usize>,
     pub first_order_iterations: usize,
     pub phase_drop: f64,
     /// Stop at this residual drop …
@@ -97,7 +99,7 @@ impl Default for FlowSpec {
             time_scheme: n.time_scheme,
             cfl: n.cfl_max,
             cfl_start: n.cfl_start,
-            cfl_growth: n.cfl_growth,
+            cfl_growth: None,
             cfl_explicit: n.cfl_explicit,
             limiter_k: n.limiter_k,
             limiter_freeze: n.limiter_freeze,
@@ -110,7 +112,7 @@ impl Default for FlowSpec {
             newton_krylov_tol: n.newton_krylov_tol,
             newton_krylov_restarts: n.newton_krylov_restarts,
             newton_switch: n.newton_switch,
-            startup_iterations: n.startup_iterations,
+            startup_iterations: None,
             first_order_iterations: n.first_order_iterations,
             phase_drop: n.phase_drop,
             residual_drop: n.residual_drop,
@@ -129,8 +131,15 @@ impl Default for FlowSpec {
 }
 
 impl FlowSpec {
-    /// The solver numerics; `limiter_length` (m) scales the limiter threshold.
+    /// The solver numerics; `limiter_length` (m) scales the limiter threshold. The
+    /// keys left out take the model's defaults ([`Numerics::viscous_defaults`] for
+    /// `laminar` and `rans-sa`).
     pub fn numerics(&self, limiter_length: f64) -> Numerics {
+        let base = if self.model.is_viscous() {
+            Numerics::viscous_defaults()
+        } else {
+            Numerics::default()
+        };
         Numerics {
             flux: self.flux,
             order: self.order,
@@ -140,7 +149,7 @@ impl FlowSpec {
             limiter_length,
             time_scheme: self.time_scheme,
             cfl_start: self.cfl_start,
-            cfl_growth: self.cfl_growth,
+            cfl_growth: self.cfl_growth.unwrap_or(base.cfl_growth),
             cfl_max: self.cfl,
             cfl_explicit: self.cfl_explicit,
             sgs_sweeps: self.sgs_sweeps,
@@ -152,7 +161,7 @@ impl FlowSpec {
             newton_krylov_restarts: self.newton_krylov_restarts,
             newton_switch: self.newton_switch,
             newton_second_order: false,
-            startup_iterations: self.startup_iterations,
+            startup_iterations: self.startup_iterations.unwrap_or(base.startup_iterations),
             first_order_iterations: self.first_order_iterations,
             phase_drop: self.phase_drop,
             max_iterations: self.max_iterations,
@@ -183,8 +192,8 @@ pub(super) fn validate_flow(f: &FlowSpec) -> Result<(), (String, String)> {
             return bad(key, format!("must be a positive number (got {v})"));
         }
     }
-    if !(f.cfl_growth.is_finite() && f.cfl_growth >= 1.0) {
-        return bad("cfl_growth", format!("must be >= 1 (got {})", f.cfl_growth));
+    if let Some(g) = f.cfl_growth.filter(|g| !(g.is_finite() && *g >= 1.0)) {
+        return bad("cfl_growth", format!("must be >= 1 (got {g})"));
     }
     for (key, v) in [
         ("residual_drop", f.residual_drop),

@@ -137,6 +137,25 @@ pub struct Numerics {
     pub divergence_growth: f64,
 }
 
+impl Numerics {
+    /// The defaults of the viscous models (`laminar`, `rans-sa`): a shorter Rusanov
+    /// start-up (60 iterations instead of 200) and a faster CFL growth (1.5 instead of
+    /// 1.1 per iteration, also the SER factor of Newton). On the wall-resolved mesh
+    /// (`target_y_plus = 1`) the first-order LU-SGS start-up never reaches its
+    /// `phase_drop` (4.8e-3 after 200 iterations), and Newton's CFL then climbed
+    /// through a flat residual at 1.1× per iteration. Coarse rod, to 1e-8, 2 threads,
+    /// back to back: `rans-sa` 412 → 279 iterations (33.4 → 29.8 s), `laminar`
+    /// 376 → 228 (18.9 → 15.3 s). Either key alone: start-up 60, 304 iterations;
+    /// growth 1.5, 397 (docs/viscous.md).
+    pub fn viscous_defaults() -> Self {
+        Self {
+            startup_iterations: 60,
+            cfl_growth: 1.5,
+            ..Self::default()
+        }
+    }
+}
+
 impl Default for Numerics {
     fn default() -> Self {
         Self {
