@@ -84,23 +84,17 @@ fn a_minimal_case_gets_the_documented_flow_defaults() {
     );
     // Left out, the start-up keys take the model's defaults.
     let resolved = d.numerics(1.0);
-    assert_eq!(
-        (resolved.cfl_growth, resolved.startup_iterations),
-        (n.cfl_growth, n.startup_iterations)
-    );
+    let start_up = |n: &Numerics| (n.cfl_growth, n.startup_iterations, n.limiter_freeze);
+    assert_eq!(start_up(&resolved), start_up(&n));
     let viscous = FlowSpec {
         model: aerorod::flow::FlowModel::RansSa,
         ..FlowSpec::default()
     }
     .numerics(1.0);
-    let v = Numerics::viscous_defaults();
+    assert_eq!(start_up(&viscous), start_up(&Numerics::viscous_defaults()));
     assert_eq!(
-        (viscous.cfl_growth, viscous.startup_iterations),
-        (v.cfl_growth, v.startup_iterations)
-    );
-    assert_eq!(
-        (d.limiter_k, d.limiter_freeze, d.max_iterations, d.cd_window),
-        (n.limiter_k, n.limiter_freeze, n.max_iterations, n.cd_window)
+        (d.limiter_k, d.max_iterations, d.cd_window),
+        (n.limiter_k, n.max_iterations, n.cd_window)
     );
     assert_eq!(&d, f, "a case without [flow] gets FlowSpec::default()");
 }

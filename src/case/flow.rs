@@ -39,8 +39,9 @@ pub struct FlowSpec {
     pub cfl_explicit: f64,
     /// Venkatakrishnan limiter K; the threshold uses the mean rod diameter as length.
     pub limiter_k: f64,
-    /// Freeze the limiter after this many second-order iterations (0: never) …
-    pub limiter_freeze: usize,
+    /// Freeze the limiter after this many second-order iterations (0: never; default
+    /// 100, 150 for the viscous models) …
+    pub limiter_freeze: Option<usize>,
     /// … or once the residual has stalled below this drop (0: never).
     pub limiter_freeze_drop: f64,
     /// Symmetric Gauss–Seidel sweeps per LU-SGS step.
@@ -102,7 +103,7 @@ impl Default for FlowSpec {
             cfl_growth: None,
             cfl_explicit: n.cfl_explicit,
             limiter_k: n.limiter_k,
-            limiter_freeze: n.limiter_freeze,
+            limiter_freeze: None,
             limiter_freeze_drop: n.limiter_freeze_drop,
             sgs_sweeps: n.sgs_sweeps,
             krylov_dim: n.krylov_dim,
@@ -144,7 +145,7 @@ impl FlowSpec {
             flux: self.flux,
             order: self.order,
             limiter_k: self.limiter_k,
-            limiter_freeze: self.limiter_freeze,
+            limiter_freeze: self.limiter_freeze.unwrap_or(base.limiter_freeze),
             limiter_freeze_drop: self.limiter_freeze_drop,
             limiter_length,
             time_scheme: self.time_scheme,

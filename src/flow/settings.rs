@@ -139,18 +139,22 @@ pub struct Numerics {
 
 impl Numerics {
     /// The defaults of the viscous models (`laminar`, `rans-sa`): a shorter Rusanov
-    /// start-up (60 iterations instead of 200) and a faster CFL growth (1.5 instead of
-    /// 1.1 per iteration, also the SER factor of Newton). On the wall-resolved mesh
+    /// start-up (60 iterations instead of 200), a faster CFL growth (1.5 instead of
+    /// 1.1 per iteration, also the SER factor of Newton) and a later limiter freeze
+    /// (150 second-order iterations instead of 100). On the wall-resolved mesh
     /// (`target_y_plus = 1`) the first-order LU-SGS start-up never reaches its
     /// `phase_drop` (4.8e-3 after 200 iterations), and Newton's CFL then climbed
-    /// through a flat residual at 1.1× per iteration. Coarse rod, to 1e-8, 2 threads,
-    /// back to back: `rans-sa` 412 → 279 iterations (33.4 → 29.8 s), `laminar`
-    /// 376 → 228 (18.9 → 15.3 s). Either key alone: start-up 60, 304 iterations;
-    /// growth 1.5, 397 (docs/viscous.md).
+    /// through a flat residual at 1.1× per iteration. The live limiter does not
+    /// converge there (it chatters at 4e-4), and the converged C_D depends on where
+    /// it froze (medium rod: 1.2328 / 1.2382 / 1.2413 frozen after 100 / 150 / 200).
+    /// Coarse rod, to 1e-8: `rans-sa` 412 → 277 iterations, `laminar` 376 → 232, at
+    /// less wall time; medium `rans-sa` converges in 333 (before: 4.2e-2 after the 500
+    /// of `max_iterations`); docs/viscous.md.
     pub fn viscous_defaults() -> Self {
         Self {
             startup_iterations: 60,
             cfl_growth: 1.5,
+            limiter_freeze: 150,
             ..Self::default()
         }
     }
