@@ -1,9 +1,9 @@
 //! The multidimensional pressure sensor of the anti-diffusion control of HLLC and
-//! AUSM+-up ([`super::flux::towards_hll`]): per cell ω_i = min over its faces of p_min/p_max of the
-//! two sides (ghosts on the boundary), per face ω_f = min(ω_o, ω_n). ω = 1 in
-//! uniform flow and falls towards p₁/p₂ in a shock, also on the faces that lie
-//! along the shock, whose own pressure jump is small: the ones where the carbuncle
-//! starts.
+//! AUSM+-up ([`super::flux::towards_hll`]): per cell ω_i = min over its faces of
+//! p_min/p_max of the two sides (ghosts on the boundary), per face
+//! ω_f = min(ω_o, ω_n). ω = 1 in uniform flow and falls towards p₁/p₂ in a shock,
+//! also on the faces that lie along the shock, whose own pressure jump is small: the
+//! ones where the carbuncle starts.
 
 use rayon::prelude::*;
 

@@ -41,6 +41,12 @@ pub(super) fn einfeldt_speeds(gas: &Gas, l: &Prim, r: &Prim, n: &Vec3) -> (f64, 
 #[inline]
 pub fn hll(gas: &Gas, l: &Prim, r: &Prim, n: &Vec3) -> Cons {
     let (s_l, s_r) = einfeldt_speeds(gas, l, r, n);
+    hll_with_speeds(gas, l, r, n, s_l, s_r)
+}
+
+/// HLL flux per unit area for wave speeds `s_l`, `s_r` already estimated.
+#[inline]
+pub(super) fn hll_with_speeds(gas: &Gas, l: &Prim, r: &Prim, n: &Vec3, s_l: f64, s_r: f64) -> Cons {
     if s_l >= 0.0 {
         return gas.normal_flux(l, n);
     }
@@ -54,12 +60,12 @@ pub fn hll(gas: &Gas, l: &Prim, r: &Prim, n: &Vec3) -> Cons {
 }
 
 /// F_HLL + f (F − F_HLL): the flux `full` with its anti-diffusive part F − F_HLL
-/// scaled by the weight f ∈ [0, 1] (1: `full` itself, HLL not evaluated).
+/// scaled by the weight f ∈ [0, 1]; `f_hll` is evaluated only when f < 1.
 #[inline]
-pub fn towards_hll(gas: &Gas, l: &Prim, r: &Prim, n: &Vec3, full: Cons, weight: f64) -> Cons {
+pub fn towards_hll(full: Cons, weight: f64, f_hll: impl FnOnce() -> Cons) -> Cons {
     if weight >= 1.0 {
         return full;
     }
-    let f_hll = hll(gas, l, r, n);
+    let f_hll = f_hll();
     std::array::from_fn(|k| f_hll[k] + weight * (full[k] - f_hll[k]))
 }

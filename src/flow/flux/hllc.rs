@@ -14,7 +14,7 @@
 //! first-order start to a negative pressure, while the convex blend of the two
 //! positive fluxes converges, so all five components are scaled.
 
-use super::hll::{einfeldt_speeds, towards_hll};
+use super::hll::{einfeldt_speeds, hll_with_speeds, towards_hll};
 use crate::flow::gas::{Cons, Gas, Prim};
 use crate::Vec3;
 
@@ -52,5 +52,5 @@ pub fn hllc(gas: &Gas, l: &Prim, r: &Prim, n: &Vec3, weight: f64) -> Cons {
         fac * e_star,
     ];
     let f_hllc: Cons = std::array::from_fn(|k| f[k] + s_k * (u_star[k] - u[k]));
-    towards_hll(gas, l, r, n, f_hllc, weight)
+    towards_hll(f_hllc, weight, || hll_with_speeds(gas, l, r, n, s_l, s_r))
 }

@@ -29,8 +29,8 @@ pub enum FluxScheme {
     /// AUSM+-up (Liou, JCP 214 (2006) 137–170), blended towards HLL where the pressure
     /// sensor sees a shock (the control of `Hllc`): plain, its first-order stagnation
     /// pressure on the rod was 3–5 % above pitot; controlled, within 0–3 %, and its
-    /// first-order solve converges in half the iterations. At second order it still
-    /// limit-cycles (docs/flow.md).
+    /// first-order solve converges in half the iterations. At second order it does not
+    /// converge on the rod (docs/flow.md).
     #[serde(rename = "ausm+up")]
     AusmPlusUp,
     /// HLLC (Toro, Spruce & Speares, Shock Waves 4 (1994) 25–34), blended towards HLL
@@ -76,7 +76,7 @@ impl FluxScheme {
         match self {
             Self::AusmPlusUp => {
                 let full = ausm_plus_up(gas, l, r, n, mach_inf);
-                towards_hll(gas, l, r, n, full, antidiffusion_weight(omega))
+                towards_hll(full, antidiffusion_weight(omega), || hll(gas, l, r, n))
             }
             Self::Hllc => hllc(gas, l, r, n, antidiffusion_weight(omega)),
             Self::Rusanov => rusanov(gas, l, r, n),
