@@ -9,6 +9,10 @@
 //! * solid (`aerorod solid`: assembly, nested-dissection Cholesky, Lanczos):
 //!   1.72 GB at 132 k DOFs and 8.05 GB at 436 k DOFs → 1.72 GB · (n / 132 k)^1.30
 //!   (the factor fills super-linearly);
+//! * solid with `[solid] solver = "mixed"` (the factor in single precision, a CSR
+//!   copy of K_c for the CG products): 1.31 GB at 132 k DOFs and 5.36 GB at 436 k
+//!   against 1.71 and 7.80 GB direct, measured back to back →
+//!   [`SOLID_MIXED_FRACTION`] of the direct estimate;
 //! * solid with `[solid] solver = "iterative"` (CSR stiffness, elasticity AMG,
 //!   LOBPCG block): O(nnz) = O(n), [`SOLID_ITERATIVE_BYTES_PER_DOF`] per DOF.
 //!
@@ -90,6 +94,15 @@ impl MemoryEstimate {
 pub fn estimate_solid_bytes(dofs: usize) -> f64 {
     let (n0, b0, p) = SOLID_REFERENCE;
     b0 * (dofs as f64 / n0).powf(p)
+}
+
+/// Peak memory of the `mixed` solid solver over the `direct` one (the larger of
+/// the two measured ratios, 0.77 and 0.69; see the module doc).
+pub const SOLID_MIXED_FRACTION: f64 = 0.77;
+
+/// Peak memory of the solid model with the `mixed` solver, bytes.
+pub fn estimate_solid_mixed_bytes(dofs: usize) -> f64 {
+    SOLID_MIXED_FRACTION * estimate_solid_bytes(dofs)
 }
 
 /// Fluid mesh and mesh motion of `cells` cells.

@@ -1,7 +1,8 @@
-//! `[solid] solver = "iterative"` (AMG-preconditioned CG, src/solid/solver.rs)
+//! `[solid] solver = "iterative"` (AMG-preconditioned CG) and `"mixed"` (CG
+//! preconditioned by the single-precision Cholesky factor; src/solid/solver.rs)
 //! against the direct Cholesky on the paper rod.
 //!
-//! Tolerances: CG stops at ‖r‖ ≤ 10⁻¹⁰ ‖b‖; the error is then at most
+//! Tolerances: CG stops at ‖r‖ ≤ 10⁻¹⁰ ‖b‖ in both; the error is then at most
 //! κ(K_c)·10⁻¹⁰ in the worst case but, measured in displacement, it is the part of
 //! the residual in the lowest modes, which the AMG-preconditioned CG removes first:
 //! 10⁻⁸ relative (max norm) holds with a margin. The frequencies are Rayleigh
@@ -21,31 +22,33 @@ fn max_abs(v: &[f64]) -> f64 {
     v.iter().fold(0.0, |m, x| m.max(x.abs()))
 }
 
+/// The solvers checked against the direct one.
+const CG_SOLVERS: [SolverKind; 2] = [SolverKind::Iterative, SolverKind::Mixed];
+
 /// Static solutions of the coarse rod, clamped–clamped and inertia relief.
 #[test]
 fn iterative_static_matches_direct() {
     let (case, mesh, mat) = setup("coarse");
     let model = SolidModel::assemble(&mesh, mat).unwrap();
     let f = crossflow(&mesh, total_load(&case));
-    for support in [SolidSupport::ClampedClamped, SolidSupport::InertiaRelief] {
+    for (support, kind) in [SolidSupport::ClampedClamped, SolidSupport::InertiaRelief]
+        .into_iter()
+        .flat_map(|s| CG_SOLVERS.map(|k| (s, k)))
+    {
         let c = Constraint::for_support(&mesh, support).unwrap();
         let kc = model.constrained_stiffness(&c).unwrap();
         let direct = StiffnessSolver::new(&model, &kc, &c, SolverKind::Direct).unwrap();
-        let iterative = StiffnessSolver::new(&model, &kc, &c, SolverKind::Iterative).unwrap();
-        assert_eq!(iterative.kind(), SolverKind::Iterative);
+        let iterative = StiffnessSolver::new(&model, &kc, &c, kind).unwrap();
+        assert_eq!(iterative.kind(), kind);
         let a = model.solve_static(&c, &kc, &direct, &f).unwrap();
         let b = model.solve_static(&c, &kc, &iterative, &f).unwrap();
         let diff: Vec<f64> = a.u.iter().zip(&b.u).map(|(x, y)| x - y).collect();
         let rel = max_abs(&diff) / max_abs(&a.u);
-        let StiffnessSolver::Iterative(s) = &iterative else {
-            unreachable!()
-        };
+        let (_, _, iterations) = iterative.cg_counts().unwrap();
         println!(
-            "{support}: max |u_direct − u_iterative| / max |u| = {rel:.2e}, CG {} iterations, AMG {:?}",
-            s.stats().last_iterations,
-            s.stats().amg.sizes
+            "{support}, {kind}: max |u_direct − u| / max |u| = {rel:.2e}, CG {iterations} iterations"
         );
-        assert!(rel < 1e-8, "{support}: {rel:.2e}");
+        assert!(rel < 1e-8, "{support}, {kind}: {rel:.2e}");
         let de = (a.strain_energy - b.strain_energy).abs() / a.strain_energy;
         assert!(de < 1e-8, "{support}: strain energy differs by {de:.2e}");
         assert!((a.reaction_force - b.reaction_force).norm() < 1e-8 * a.applied_force.norm());
@@ -65,21 +68,24 @@ fn iterative_frequencies_match_direct() {
     };
     let mesh = rod_solid_mesh(&rod, res).unwrap();
     let model = SolidModel::assemble(&mesh, mat).unwrap();
-    for support in [SolidSupport::ClampedClamped, SolidSupport::InertiaRelief] {
+    for (support, kind) in [SolidSupport::ClampedClamped, SolidSupport::InertiaRelief]
+        .into_iter()
+        .flat_map(|s| CG_SOLVERS.map(|k| (s, k)))
+    {
         let c = Constraint::for_support(&mesh, support).unwrap();
         let kc = model.constrained_stiffness(&c).unwrap();
         let direct = StiffnessSolver::new(&model, &kc, &c, SolverKind::Direct).unwrap();
-        let iterative = StiffnessSolver::new(&model, &kc, &c, SolverKind::Iterative).unwrap();
+        let iterative = StiffnessSolver::new(&model, &kc, &c, kind).unwrap();
         let a = model.modes(&c, &kc, &direct, 6).unwrap();
         let b = model.modes(&c, &kc, &iterative, 6).unwrap();
         assert_eq!(b.frequencies_hz.len(), 6);
         for (k, (fa, fb)) in a.frequencies_hz.iter().zip(&b.frequencies_hz).enumerate() {
             let rel = (fa - fb).abs() / fa;
             println!(
-                "{support} mode {}: {fa:.6} vs {fb:.6} Hz ({rel:.1e})",
+                "{support}, {kind} mode {}: {fa:.6} vs {fb:.6} Hz ({rel:.1e})",
                 k + 1
             );
-            assert!(rel < 1e-6, "{support} mode {}: {rel:.2e}", k + 1);
+            assert!(rel < 1e-6, "{support}, {kind} mode {}: {rel:.2e}", k + 1);
         }
     }
 }

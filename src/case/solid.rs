@@ -5,7 +5,9 @@
 //! support = "inertia-relief"  # or "clamped-clamped", "free-clamped", "clamped-free"
 //! modes = 6                   # elastic modes computed (0: none)
 //! mesh = "coarse"             # built-in mesh preset: "coarse", "medium", "fine"
-//! solver = "direct"           # "direct" (sparse Cholesky, default), "iterative"
+//! solver = "direct"           # "direct" (sparse Cholesky, default), "mixed" (CG on
+//!                             #   a single-precision Cholesky factor: 2/3 the memory,
+//!                             #   5x faster factorisation, slower modes), "iterative"
 //!                             #   (AMG-preconditioned CG, also in the Lanczos modes)
 //!                             #   or "auto" (iterative if direct would not fit in memory)
 //! # n_core = 4                # explicit counts override the preset: quads per core side
@@ -35,7 +37,7 @@ pub struct SolidSpec {
     /// Built-in mesh preset: `coarse`, `medium` or `fine`.
     #[serde(default = "default_mesh")]
     pub mesh: String,
-    /// Solver of the stiffness system and the modes: `direct` (default),
+    /// Solver of the stiffness system and the modes: `direct` (default), `mixed`,
     /// `iterative` or `auto` (see src/solid/solver.rs and docs/scaling.md).
     #[serde(default)]
     pub solver: SolverKind,

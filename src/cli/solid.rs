@@ -222,6 +222,17 @@ fn solver_summary(setup: &StructureSetup, a: &SolidAnalysis) -> serde_json::Valu
                 "lanczos_basis": a.modal.basis,
             })
         }
+        StiffnessSolver::Mixed(s) => {
+            let ((solves, iterations, _), first) = (s.counts(), a.static_iterations.unwrap_or(0));
+            json!({
+                "kind": "mixed",
+                "factor_entries": s.nnz(),
+                "static_cg_iterations": first,
+                "modal_cg_solves": solves.saturating_sub(1),
+                "modal_cg_iterations": iterations.saturating_sub(first),
+                "lanczos_basis": a.modal.basis,
+            })
+        }
     }
 }
 
@@ -242,6 +253,16 @@ fn solver_line(setup: &StructureSetup, a: &SolidAnalysis) -> String {
                 st.amg.operator_complexity,
                 st.iterations.saturating_sub(first),
                 st.solves.saturating_sub(1),
+            )
+        }
+        StiffnessSolver::Mixed(s) => {
+            let ((solves, iterations, _), first) = (s.counts(), a.static_iterations.unwrap_or(0));
+            format!(
+                "mixed (single-precision Cholesky, {:.1} M factor entries; CG {first} iterations \
+                 static, {} in {} modal solves; Lanczos basis {basis})",
+                s.nnz() as f64 / 1e6,
+                iterations.saturating_sub(first),
+                solves.saturating_sub(1),
             )
         }
     }

@@ -7,5 +7,5 @@ pub mod cg;
 pub mod csr;
 
 pub use amg::{Amg, AmgError, AmgOptions, AmgStats};
-pub use cg::{pcg, CgOutcome};
+pub use cg::{block_pcg, pcg, CgOutcome, Preconditioner};
 pub use csr::CsrMatrix;

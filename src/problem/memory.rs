@@ -9,7 +9,7 @@ use crate::flow::TimeScheme;
 use crate::mesh::rod_solid::RodSolidResolution;
 use crate::resources::{
     available_memory_bytes, estimate_motion_bytes, estimate_solid_bytes,
-    estimate_solid_iterative_bytes, MemoryEstimate,
+    estimate_solid_iterative_bytes, estimate_solid_mixed_bytes, MemoryEstimate,
 };
 use crate::solid::SolverKind;
 
@@ -56,6 +56,7 @@ pub fn estimate(case: &Case, parts: Parts) -> MemoryEstimate {
     let on = |b: bool, v: f64| if b { v } else { 0.0 };
     let solid = match s.solid.solver.resolve(dofs) {
         SolverKind::Iterative => estimate_solid_iterative_bytes(dofs),
+        SolverKind::Mixed => estimate_solid_mixed_bytes(dofs),
         _ => estimate_solid_bytes(dofs),
     };
     MemoryEstimate {

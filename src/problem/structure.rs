@@ -200,7 +200,7 @@ pub struct SolidAnalysis {
     /// Wall times of the static solve and the modal analysis, s.
     pub solve_time: f64,
     pub modal_time: f64,
-    /// CG iterations of the static solve (iterative solver only).
+    /// CG iterations of the static solve (iterative and mixed solvers).
     pub static_iterations: Option<usize>,
 }
 
@@ -230,10 +230,7 @@ pub fn analyse(case: &Case, setup: &StructureSetup) -> Result<SolidAnalysis, Pro
     let (f, load_total, newtonian_p0) = quasi_steady_load(case, setup)?;
     let solution = setup.solve(&f)?;
     let solve_time = t.elapsed().as_secs_f64();
-    let static_iterations = match &setup.solver {
-        StiffnessSolver::Iterative(s) => Some(s.stats().last_iterations),
-        StiffnessSolver::Direct(_) => None,
-    };
+    let static_iterations = setup.solver.cg_counts().map(|(_, _, last)| last);
     let t = Instant::now();
     let modal = setup.modes(case.spec.solid.modes)?;
     let modal_time = t.elapsed().as_secs_f64();

@@ -14,7 +14,8 @@ use faer::perm::PermRef;
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymmetricOrdering,
 };
-use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat};
+use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
+use faer::traits::RealField;
 use faer::{Conj, MatMut, Par, Side};
 use rayon::prelude::*;
 
@@ -22,6 +23,7 @@ use super::element::{element_matrices, ElementMatrices};
 use super::material::Isotropic;
 use super::ordering::nested_dissection;
 use super::SolidError;
+use crate::linalg::Preconditioner;
 use crate::mesh::SolidMesh;
 
 /// Stiffness and mass values of one thread's share of the elements.
@@ -248,47 +250,104 @@ impl<'m> SolidModel<'m> {
     /// Numeric Cholesky L Lᵀ of a matrix with this pattern (values in pattern order).
     pub fn factor(&self, values: &[f64]) -> Result<Factor, SolidError> {
         let symbolic = self.symbolic_cholesky()?;
-        let par = faer::get_global_parallelism();
-        let mut l = vec![0.0; symbolic.len_val()];
-        let mut buf = MemBuffer::try_new(
-            symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()),
-        )
-        .map_err(|e| SolidError::Sparse(format!("out of memory for the factorization: {e:?}")))?;
-        symbolic
-            .factorize_numeric_llt::<f64>(
-                &mut l,
-                self.matrix(values),
-                Side::Lower,
-                Default::default(),
-                par,
-                MemStack::new(&mut buf),
-                Default::default(),
-            )
-            .map_err(|e| SolidError::NotPositiveDefinite(format!("{e:?}")))?;
+        let l = numeric_llt(&symbolic, self.pattern.symbolic.as_ref(), values)?;
         Ok(Factor { symbolic, l })
+    }
+
+    /// The Cholesky factor in single precision of S A S, S = diag(A)^(−1/2), for a
+    /// matrix A with this pattern (values in pattern order): half the memory and the
+    /// work of [`Self::factor`], a preconditioner for conjugate gradients in double
+    /// precision ([`SingleFactor`]). The unit-diagonal scaling removes the spread of
+    /// the diagonal (vertex against mid-side nodes of the quadratic tetrahedra)
+    /// from what single precision has to resolve.
+    pub fn factor_single(&self, values: &[f64]) -> Result<SingleFactor, SolidError> {
+        let symbolic = self.symbolic_cholesky()?;
+        let cp = self.pattern.symbolic.col_ptr();
+        let ri = self.pattern.symbolic.row_idx();
+        let scale: Vec<f64> = (0..self.dofs())
+            .map(|j| {
+                let d = (cp[j]..cp[j + 1])
+                    .find(|&p| ri[p] == j)
+                    .map_or(0.0, |p| values[p]);
+                if d > 0.0 {
+                    1.0 / d.sqrt()
+                } else {
+                    0.0
+                }
+            })
+            .collect();
+        if let Some(j) = scale.iter().position(|&s| s == 0.0) {
+            return Err(SolidError::NotPositiveDefinite(format!(
+                "diagonal entry {j} of the stiffness is not positive"
+            )));
+        }
+        let scaled: Vec<f32> = (0..self.dofs())
+            .into_par_iter()
+            .flat_map_iter(|j| {
+                let scale = &scale;
+                (cp[j]..cp[j + 1]).map(move |p| (scale[ri[p]] * values[p] * scale[j]) as f32)
+            })
+            .collect();
+        let l = numeric_llt(&symbolic, self.pattern.symbolic.as_ref(), &scaled)?;
+        Ok(SingleFactor {
+            factor: SparseLlt { symbolic, l },
+            scale,
+        })
     }
 }
 
-/// A numeric sparse Cholesky factorization L Lᵀ (shares the symbolic part).
-#[derive(Debug, Clone)]
-pub struct Factor {
-    symbolic: Arc<SymbolicCholesky<usize>>,
-    l: Vec<f64>,
+/// The numeric factor of `values` on the pattern `pattern` with `symbolic`'s
+/// ordering and supernodes, in the precision of `T`.
+fn numeric_llt<T: RealField + Copy>(
+    symbolic: &SymbolicCholesky<usize>,
+    pattern: SymbolicSparseColMatRef<'_, usize>,
+    values: &[T],
+) -> Result<Vec<T>, SolidError> {
+    let par = faer::get_global_parallelism();
+    let mut l = vec![T::zero_impl(); symbolic.len_val()];
+    let mut buf =
+        MemBuffer::try_new(symbolic.factorize_numeric_llt_scratch::<T>(par, Default::default()))
+            .map_err(|e| {
+                SolidError::Sparse(format!("out of memory for the factorization: {e:?}"))
+            })?;
+    symbolic
+        .factorize_numeric_llt::<T>(
+            &mut l,
+            SparseColMatRef::new(pattern, values),
+            Side::Lower,
+            Default::default(),
+            par,
+            MemStack::new(&mut buf),
+            Default::default(),
+        )
+        .map_err(|e| SolidError::NotPositiveDefinite(format!("{e:?}")))?;
+    Ok(l)
 }
 
-impl Factor {
+/// A numeric sparse Cholesky factor L Lᵀ in the precision of `T` (shares the
+/// symbolic part).
+#[derive(Debug, Clone)]
+pub struct SparseLlt<T> {
+    symbolic: Arc<SymbolicCholesky<usize>>,
+    l: Vec<T>,
+}
+
+/// The double-precision factor of [`SolidModel::factor`].
+pub type Factor = SparseLlt<f64>;
+
+impl<T: RealField + Copy> SparseLlt<T> {
     /// Overwrites `rhs` with A⁻¹ rhs, `rhs` a column-major block of
     /// `rhs.len() / n` right-hand sides: the supernodal triangular solves then
     /// read L once for the whole block (dense level-3 kernels on each supernode).
     /// Sequential: the 41 k supernodes of the fine preset are too small for the
     /// threads' synchronisation (on the shared 2 cores a 12-column solve took 3.1 s
     /// of CPU sequentially and 8.0 s on two threads).
-    pub fn solve_in_place(&self, rhs: &mut [f64]) {
+    pub fn solve_in_place(&self, rhs: &mut [T]) {
         let n = self.symbolic.nrows();
         assert_eq!(rhs.len() % n.max(1), 0, "a block of whole columns");
         let k = rhs.len() / n.max(1);
         let par = Par::Seq;
-        let mut buf = MemBuffer::new(self.symbolic.solve_in_place_scratch::<f64>(k, par));
+        let mut buf = MemBuffer::new(self.symbolic.solve_in_place_scratch::<T>(k, par));
         LltRef::new(&self.symbolic, &self.l).solve_in_place_with_conj(
             Conj::No,
             MatMut::from_column_major_slice_mut(rhs, n, k),
@@ -300,6 +359,43 @@ impl Factor {
     /// Number of stored values of L.
     pub fn nnz(&self) -> usize {
         self.l.len()
+    }
+}
+
+/// The single-precision Cholesky factor of S A S ([`SolidModel::factor_single`]):
+/// applies z = S (L Lᵀ)⁻¹ S r ≈ A⁻¹ r, the rounding of single precision (≈ 6·10⁻⁸
+/// relative, amplified by the condition number) left to the conjugate gradients
+/// it preconditions.
+#[derive(Debug, Clone)]
+pub struct SingleFactor {
+    factor: SparseLlt<f32>,
+    scale: Vec<f64>,
+}
+
+impl SingleFactor {
+    /// Number of stored values of L.
+    pub fn nnz(&self) -> usize {
+        self.factor.nnz()
+    }
+}
+
+impl Preconditioner for SingleFactor {
+    fn apply_block(&self, _n: usize, r: &[f64], z: &mut [f64]) {
+        self.apply(r, z);
+    }
+
+    /// One column or a column-major block (the factor read once for all).
+    fn apply(&self, r: &[f64], z: &mut [f64]) {
+        let n = self.scale.len();
+        let mut y: Vec<f32> = r
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (v * self.scale[i % n]) as f32)
+            .collect();
+        self.factor.solve_in_place(&mut y);
+        for (i, (z, y)) in z.iter_mut().zip(&y).enumerate() {
+            *z = f64::from(*y) * self.scale[i % n];
+        }
     }
 }
 
