@@ -1,7 +1,8 @@
 //! Solid FEM on the paper rod, clamped–clamped under the quasi-steady cross-flow
 //! load of 890 N: set-up (assembly, nested-dissection ordering + symbolic, numeric
 //! Cholesky), the static solve, and six modes by block shift-invert Lanczos on the
-//! same factor. Preset from `AEROROD_BENCH_SOLID_PRESET` (default `fine`, 12, 3, 60:
+//! same factor; and the `mixed` solver's set-up (the single-precision factor of
+//! the scaled stiffness) and static solve (CG on it). Preset from `AEROROD_BENCH_SOLID_PRESET` (default `fine`, 12, 3, 60:
 //! ≈ 0.44 M DOFs, whose numeric factorization alone takes 2–4 min on the shared
 //! machine, so criterion's 10 samples of it run for most of an hour: filter with
 //! `-- static_solve six_modes`, or use `medium`).
@@ -11,7 +12,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 
 use aerorod::geometry::Frustum;
 use aerorod::mesh::{rod_solid_mesh, RodSolidResolution};
-use aerorod::solid::{loads, Constraint, Isotropic, SolidModel, SolidSupport};
+use aerorod::solid::{loads, Constraint, Isotropic, MixedSolver, SolidModel, SolidSupport};
 
 fn bench(c: &mut Criterion) {
     let rod = Frustum::PAPER;
@@ -56,6 +57,19 @@ fn bench(c: &mut Criterion) {
                 .modes(&support, &kc, &factor, 6)
                 .expect("modes")
                 .frequencies_hz[0]
+        })
+    });
+    drop(factor);
+    g.bench_function("mixed_factorization", |b| {
+        b.iter(|| MixedSolver::new(&model, &kc).expect("mixed").nnz())
+    });
+    let mixed = MixedSolver::new(&model, &kc).expect("mixed");
+    g.bench_function("mixed_static_solve", |b| {
+        b.iter(|| {
+            model
+                .solve_static(&support, &kc, &mixed, &f)
+                .expect("solve")
+                .strain_energy
         })
     });
     g.finish();
