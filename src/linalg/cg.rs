@@ -49,7 +49,14 @@ pub fn pcg(
     tol: f64,
     max_iterations: usize,
 ) -> CgOutcome {
-    block_pcg(a, m, b, x, tol, max_iterations)[0]
+    block_pcg(a, m, b, x, tol, max_iterations)
+        .first()
+        .copied()
+        .unwrap_or(CgOutcome {
+            iterations: 0,
+            relative_residual: 0.0,
+            converged: true,
+        })
 }
 
 /// Solves A X = B for a column-major block B of `b.len() / n` columns from the
