@@ -44,7 +44,7 @@ fn iterative_static_matches_direct() {
         let b = model.solve_static(&c, &kc, &iterative, &f).unwrap();
         let diff: Vec<f64> = a.u.iter().zip(&b.u).map(|(x, y)| x - y).collect();
         let rel = max_abs(&diff) / max_abs(&a.u);
-        let (_, _, iterations) = iterative.cg_counts().unwrap();
+        let iterations = iterative.cg_counts().unwrap().last;
         println!(
             "{support}, {kind}: max |u_direct − u| / max |u| = {rel:.2e}, CG {iterations} iterations"
         );

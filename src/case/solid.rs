@@ -6,8 +6,8 @@
 //! modes = 6                   # elastic modes computed (0: none)
 //! mesh = "coarse"             # built-in mesh preset: "coarse", "medium", "fine"
 //! solver = "direct"           # "direct" (sparse Cholesky, default), "mixed" (CG on
-//!                             #   a single-precision Cholesky factor: 2/3 the memory,
-//!                             #   5x faster factorisation, slower modes), "iterative"
+//!                             #   a single-precision Cholesky factor: 0.7 the memory,
+//!                             #   a quarter less factorisation, slower solves), "iterative"
 //!                             #   (AMG-preconditioned CG, also in the Lanczos modes)
 //!                             #   or "auto" (iterative if direct would not fit in memory)
 //! # n_core = 4                # explicit counts override the preset: quads per core side

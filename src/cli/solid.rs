@@ -201,6 +201,17 @@ pub fn run(args: &CaseArgs) -> Result<()> {
     Ok(())
 }
 
+/// CG solves and iterations of the modal analysis: all of the solver's CG work
+/// after the static solve (its first).
+fn modal_cg(setup: &StructureSetup, a: &SolidAnalysis) -> (usize, usize) {
+    let cg = setup.solver.cg_counts().unwrap_or_default();
+    let first = a.static_iterations.unwrap_or(0);
+    (
+        cg.solves.saturating_sub(1),
+        cg.iterations.saturating_sub(first),
+    )
+}
+
 /// The solver's JSON record: kind, and for the iterative one the CG iterations of
 /// the static solve and of the modal analysis's solves, and the AMG level sizes.
 fn solver_summary(setup: &StructureSetup, a: &SolidAnalysis) -> serde_json::Value {
@@ -211,25 +222,25 @@ fn solver_summary(setup: &StructureSetup, a: &SolidAnalysis) -> serde_json::Valu
             "lanczos_basis": a.modal.basis,
         }),
         StiffnessSolver::Iterative(s) => {
-            let (st, first) = (s.stats(), a.static_iterations.unwrap_or(0));
+            let (st, (solves, iterations)) = (s.stats(), modal_cg(setup, a));
             json!({
                 "kind": "iterative",
-                "static_cg_iterations": first,
-                "modal_cg_solves": st.solves.saturating_sub(1),
-                "modal_cg_iterations": st.iterations.saturating_sub(first),
+                "static_cg_iterations": a.static_iterations.unwrap_or(0),
+                "modal_cg_solves": solves,
+                "modal_cg_iterations": iterations,
                 "amg_levels": st.amg.sizes,
                 "amg_operator_complexity": st.amg.operator_complexity,
                 "lanczos_basis": a.modal.basis,
             })
         }
         StiffnessSolver::Mixed(s) => {
-            let ((solves, iterations, _), first) = (s.counts(), a.static_iterations.unwrap_or(0));
+            let (solves, iterations) = modal_cg(setup, a);
             json!({
                 "kind": "mixed",
                 "factor_entries": s.nnz(),
-                "static_cg_iterations": first,
-                "modal_cg_solves": solves.saturating_sub(1),
-                "modal_cg_iterations": iterations.saturating_sub(first),
+                "static_cg_iterations": a.static_iterations.unwrap_or(0),
+                "modal_cg_solves": solves,
+                "modal_cg_iterations": iterations,
                 "lanczos_basis": a.modal.basis,
             })
         }
@@ -239,31 +250,26 @@ fn solver_summary(setup: &StructureSetup, a: &SolidAnalysis) -> serde_json::Valu
 /// One line on the solver for the text summary.
 fn solver_line(setup: &StructureSetup, a: &SolidAnalysis) -> String {
     let basis = a.modal.basis;
+    let first = a.static_iterations.unwrap_or(0);
+    let (solves, iterations) = modal_cg(setup, a);
     match &setup.solver {
         StiffnessSolver::Direct(f) => format!(
             "direct (Cholesky, {:.1} M factor entries; Lanczos basis {basis})",
             f.nnz() as f64 / 1e6
         ),
         StiffnessSolver::Iterative(s) => {
-            let (st, first) = (s.stats(), a.static_iterations.unwrap_or(0));
+            let st = s.stats();
             format!(
                 "iterative (AMG {} levels, complexity {:.2}; CG {first} iterations static, \
-                 {} in {} modal solves; Lanczos basis {basis})",
+                 {iterations} in {solves} modal solves; Lanczos basis {basis})",
                 st.amg.sizes.len(),
                 st.amg.operator_complexity,
-                st.iterations.saturating_sub(first),
-                st.solves.saturating_sub(1),
             )
         }
-        StiffnessSolver::Mixed(s) => {
-            let ((solves, iterations, _), first) = (s.counts(), a.static_iterations.unwrap_or(0));
-            format!(
-                "mixed (single-precision Cholesky, {:.1} M factor entries; CG {first} iterations \
-                 static, {} in {} modal solves; Lanczos basis {basis})",
-                s.nnz() as f64 / 1e6,
-                iterations.saturating_sub(first),
-                solves.saturating_sub(1),
-            )
-        }
+        StiffnessSolver::Mixed(s) => format!(
+            "mixed (single-precision Cholesky, {:.1} M factor entries; CG {first} iterations \
+             static, {iterations} in {solves} modal solves; Lanczos basis {basis})",
+            s.nnz() as f64 / 1e6,
+        ),
     }
 }

@@ -230,7 +230,7 @@ pub fn analyse(case: &Case, setup: &StructureSetup) -> Result<SolidAnalysis, Pro
     let (f, load_total, newtonian_p0) = quasi_steady_load(case, setup)?;
     let solution = setup.solve(&f)?;
     let solve_time = t.elapsed().as_secs_f64();
-    let static_iterations = setup.solver.cg_counts().map(|(_, _, last)| last);
+    let static_iterations = setup.solver.cg_counts().map(|cg| cg.last);
     let t = Instant::now();
     let modal = setup.modes(case.spec.solid.modes)?;
     let modal_time = t.elapsed().as_secs_f64();

@@ -255,8 +255,8 @@ impl<'m> SolidModel<'m> {
     }
 
     /// The Cholesky factor in single precision of S A S, S = diag(A)^(−1/2), for a
-    /// matrix A with this pattern (values in pattern order): half the memory and the
-    /// work of [`Self::factor`], a preconditioner for conjugate gradients in double
+    /// matrix A with this pattern (values in pattern order): half the memory of
+    /// [`Self::factor`]'s L, a preconditioner for conjugate gradients in double
     /// precision ([`SingleFactor`]). The unit-diagonal scaling removes the spread of
     /// the diagonal (vertex against mid-side nodes of the quadratic tetrahedra)
     /// from what single precision has to resolve.
@@ -264,23 +264,20 @@ impl<'m> SolidModel<'m> {
         let symbolic = self.symbolic_cholesky()?;
         let cp = self.pattern.symbolic.col_ptr();
         let ri = self.pattern.symbolic.row_idx();
-        let scale: Vec<f64> = (0..self.dofs())
+        let scale = (0..self.dofs())
             .map(|j| {
                 let d = (cp[j]..cp[j + 1])
                     .find(|&p| ri[p] == j)
                     .map_or(0.0, |p| values[p]);
                 if d > 0.0 {
-                    1.0 / d.sqrt()
+                    Ok(1.0 / d.sqrt())
                 } else {
-                    0.0
+                    Err(SolidError::NotPositiveDefinite(format!(
+                        "diagonal entry {j} of the stiffness is not positive"
+                    )))
                 }
             })
-            .collect();
-        if let Some(j) = scale.iter().position(|&s| s == 0.0) {
-            return Err(SolidError::NotPositiveDefinite(format!(
-                "diagonal entry {j} of the stiffness is not positive"
-            )));
-        }
+            .collect::<Result<Vec<f64>, _>>()?;
         let scaled: Vec<f32> = (0..self.dofs())
             .into_par_iter()
             .flat_map_iter(|j| {
@@ -380,12 +377,12 @@ impl SingleFactor {
 }
 
 impl Preconditioner for SingleFactor {
-    fn apply_block(&self, _n: usize, r: &[f64], z: &mut [f64]) {
-        self.apply(r, z);
+    fn apply(&self, r: &[f64], z: &mut [f64]) {
+        self.apply_block(r.len(), r, z);
     }
 
-    /// One column or a column-major block (the factor read once for all).
-    fn apply(&self, r: &[f64], z: &mut [f64]) {
+    /// The whole block in one triangular solve (the factor read once for all).
+    fn apply_block(&self, _n: usize, r: &[f64], z: &mut [f64]) {
         let n = self.scale.len();
         let mut y: Vec<f32> = r
             .iter()

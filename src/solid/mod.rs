@@ -16,7 +16,7 @@ pub mod supports;
 
 pub use assembly::SolidModel;
 pub use material::Isotropic;
-pub use solver::{IterativeSolver, KcSolver, MixedSolver, SolverKind, StiffnessSolver};
+pub use solver::{CgCounts, IterativeSolver, KcSolver, MixedSolver, SolverKind, StiffnessSolver};
 pub use supports::{Constraint, SolidSupport, StaticSolution, Support321};
 
 use crate::mesh::solid::SolidMeshError;

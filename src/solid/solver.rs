@@ -56,8 +56,8 @@ pub enum SolverKind {
     /// AMG-preconditioned conjugate gradients (also inside Lanczos for the modes).
     Iterative,
     /// Sparse Cholesky in single precision of the diagonally scaled stiffness,
-    /// preconditioning conjugate gradients in double precision: half the memory
-    /// and work of `direct`, the same answer to the CG tolerance.
+    /// preconditioning conjugate gradients in double precision: half the factor's
+    /// memory, the same answer to the CG tolerance, slower solves.
     Mixed,
     /// `direct`, or `iterative` when the direct one would not fit in memory.
     Auto,
@@ -186,11 +186,11 @@ impl IterativeSolver {
 
     /// Solve counters and the hierarchy's sizes.
     pub fn stats(&self) -> IterativeStats {
-        let (solves, iterations, last_iterations) = self.cg.counts();
+        let cg = self.cg.counts();
         IterativeStats {
-            solves,
-            iterations,
-            last_iterations,
+            solves: cg.solves,
+            iterations: cg.iterations,
+            last_iterations: cg.last,
             amg: self.amg.stats(),
         }
     }
@@ -211,6 +211,16 @@ impl KcSolver for IterativeSolver {
             rhs,
         )
     }
+}
+
+/// Conjugate-gradient solves so far and their iterations.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct CgCounts {
+    pub solves: usize,
+    /// Summed over the solves.
+    pub iterations: usize,
+    /// Of the last solve.
+    pub last: usize,
 }
 
 /// The conjugate-gradient solves of one operator and their counters.
@@ -250,13 +260,12 @@ impl CgCounters {
         }
     }
 
-    /// (solves, summed iterations, iterations of the last solve).
-    fn counts(&self) -> (usize, usize, usize) {
-        (
-            self.solves.load(Ordering::Relaxed),
-            self.iterations.load(Ordering::Relaxed),
-            self.last.load(Ordering::Relaxed),
-        )
+    fn counts(&self) -> CgCounts {
+        CgCounts {
+            solves: self.solves.load(Ordering::Relaxed),
+            iterations: self.iterations.load(Ordering::Relaxed),
+            last: self.last.load(Ordering::Relaxed),
+        }
     }
 }
 
@@ -286,11 +295,6 @@ impl MixedSolver {
     /// Number of stored values of the single-precision factor.
     pub fn nnz(&self) -> usize {
         self.factor.nnz()
-    }
-
-    /// (solves, summed CG iterations, CG iterations of the last solve).
-    pub fn counts(&self) -> (usize, usize, usize) {
-        self.cg.counts()
     }
 }
 
@@ -344,13 +348,12 @@ impl StiffnessSolver {
         }
     }
 
-    /// (solves, summed CG iterations, CG iterations of the last solve); None for
-    /// the direct solver.
-    pub fn cg_counts(&self) -> Option<(usize, usize, usize)> {
+    /// The CG solves so far; None for the direct solver.
+    pub fn cg_counts(&self) -> Option<CgCounts> {
         match self {
             Self::Direct(_) => None,
             Self::Iterative(s) => Some(s.cg.counts()),
-            Self::Mixed(s) => Some(s.counts()),
+            Self::Mixed(s) => Some(s.cg.counts()),
         }
     }
 
