@@ -141,11 +141,18 @@ fn amg_near_null_space_reproduces_rigid_body_modes() {
     assert!(x.iter().all(|v| v.is_finite()));
 }
 
-/// `auto` is direct unless the direct estimate does not fit in memory.
+/// `auto` is direct unless the direct estimate does not fit in memory, then mixed
+/// (0.77 of it) if that fits, else iterative.
 #[test]
-fn auto_solver_falls_back_to_iterative_when_direct_does_not_fit() {
+fn auto_solver_falls_back_to_mixed_then_iterative_when_direct_does_not_fit() {
     let gb = 1_000_000_000u64;
     let auto = SolverKind::Auto;
+    let fine = aerorod::resources::estimate_solid_bytes(435_963);
+    let between = (1.1 * 0.9 * fine) as u64; // below 1.1 × direct, above 1.1 × mixed
+    assert_eq!(
+        auto.resolve_within(435_963, Some(between)),
+        SolverKind::Mixed
+    );
     assert_eq!(
         auto.resolve_within(17_835, Some(16 * gb)),
         SolverKind::Direct

@@ -76,6 +76,9 @@ pub struct FlowSpec {
     pub max_relative_update: f64,
     /// CFL halvings after a divergence before giving up.
     pub max_retries: usize,
+    /// Newton iterations without the residual halving (limiter frozen) that end a
+    /// stalled solve, after one refreeze of the limiter; 0: never.
+    pub stall_iterations: usize,
     /// Worker threads (default: all cores).
     pub threads: Option<usize>,
     /// Bins of the sectional load q(x) along the rod.
@@ -122,6 +125,7 @@ impl Default for FlowSpec {
             cd_window: n.cd_window,
             max_relative_update: n.max_relative_update,
             max_retries: n.max_retries,
+            stall_iterations: n.stall_iterations,
             threads: None,
             sectional_bins: 49,
             model: FlowModel::Euler,
@@ -171,6 +175,7 @@ impl FlowSpec {
             cd_window: self.cd_window,
             max_relative_update: self.max_relative_update,
             max_retries: self.max_retries,
+            stall_iterations: self.stall_iterations,
             ..Numerics::default()
         }
     }

@@ -9,7 +9,8 @@
 //!                             #   a single-precision Cholesky factor: 0.7 the memory,
 //!                             #   a quarter less factorisation, slower solves), "iterative"
 //!                             #   (AMG-preconditioned CG, also in the Lanczos modes)
-//!                             #   or "auto" (iterative if direct would not fit in memory)
+//!                             #   or "auto" (direct; mixed if direct would not fit in
+//!                             #   memory, iterative if neither would)
 //! # n_core = 4                # explicit counts override the preset: quads per core side
 //! # n_radial = 1              #   (circumference 4 n_core), O-ring layers,
 //! # n_axial = 20              #   element layers along x

@@ -122,10 +122,17 @@ pub fn run(args: &FlowArgs) -> Result<()> {
             split.pressure.coefficients.CD, split.friction.coefficients.CD, settings.model
         );
     }
-    if result.stop == aerorod::flow::StopReason::MaxIterations {
+    if !result.stop.converged() {
+        let why = match result.stop {
+            aerorod::flow::StopReason::Stalled => format!(
+                "after {} iterations: Newton's residual did not halve in {} iterations, also after a refreeze of the limiter (try a later limiter_freeze)",
+                result.iterations, settings.numerics.stall_iterations
+            ),
+            _ => format!("in {} iterations", result.iterations),
+        };
         t += &format!(
-            "  warning: not converged in {} iterations (residual drop {:.2e} > {:.0e}); the loads are not reliable\n",
-            result.iterations, result.residual_drop, settings.numerics.residual_drop
+            "  warning: not converged {why} (residual drop {:.2e} > {:.0e}); the loads are not reliable\n",
+            result.residual_drop, settings.numerics.residual_drop
         );
     }
     for p in written {

@@ -258,7 +258,7 @@ fn summary(
         "us_per_cell_iteration": per,
         "grid_sequencing": {"levels": info.levels, "wall_time_s": sequencing_s},
         "stop_reason": r.stop.name(),
-        "converged": r.stop != aerorod::flow::StopReason::MaxIterations,
+        "converged": r.stop.converged(),
         "retries": r.retries,
         "mesh": info.mesh_source,
         "numerics": {

@@ -138,6 +138,73 @@ impl Handover {
     }
 }
 
+/// What to do about a Newton solve whose residual has stopped falling.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum StallAction {
+    Continue,
+    /// Recompute the frozen limiter (and shock sensor) once at the current state.
+    Refreeze,
+    /// End the solve: it will not converge on this path.
+    Stop,
+}
+
+/// The stall watch of Newton with the limiter frozen (or at first order), where the
+/// residual is smooth and each iteration should lower it: `stall_iterations`
+/// iterations without the best residual halving make a stall. The first stall
+/// refreezes the limiter at the current state (a limiter frozen on a transient
+/// can leave a switch, such as the positivity fallback, chattering: the medium rod
+/// frozen 2 iterations after the hand-over cycled with period 5 between 2.7e-7 and
+/// 1.3e-6 for 400 iterations, at any CFL cap); the second ends the solve.
+#[derive(Debug, Clone, Copy)]
+pub struct StallWatch {
+    best: f64,
+    since_best: usize,
+    refrozen: bool,
+}
+
+impl Default for StallWatch {
+    fn default() -> Self {
+        Self {
+            best: f64::INFINITY,
+            since_best: 0,
+            refrozen: false,
+        }
+    }
+}
+
+impl StallWatch {
+    /// Records the residual drop of a watched iteration.
+    pub fn note(&mut self, num: &Numerics, drop: f64) -> StallAction {
+        if num.stall_iterations == 0 {
+            return StallAction::Continue;
+        }
+        if drop < 0.5 * self.best {
+            self.best = drop;
+            self.since_best = 0;
+            return StallAction::Continue;
+        }
+        self.since_best += 1;
+        if self.since_best < num.stall_iterations {
+            return StallAction::Continue;
+        }
+        self.since_best = 0;
+        self.best = drop;
+        if self.refrozen || num.order < 2 {
+            StallAction::Stop
+        } else {
+            self.refrozen = true;
+            StallAction::Refreeze
+        }
+    }
+
+    /// Starts the watch afresh (the iteration is not watched: the limiter is live
+    /// or LU-SGS is still marching).
+    pub fn restart(&mut self) {
+        self.best = f64::INFINITY;
+        self.since_best = 0;
+    }
+}
+
 /// The CFL: grows by `cfl_growth` per iteration up to `cap`, halves (not below
 /// `cfl_start`) when the residual jumps by more than 2×; the cap halves after each
 /// divergence. With `ser`, switched evolution relaxation (Mulder & van Leer, J.
@@ -394,6 +461,43 @@ mod tests {
     /// At α = 0 the force is a small axial drag: an absolute tolerance of 1e-5 on
     /// C_D (the former criterion) would stop while C_D = 0.05 still drifts 1.2 %
     /// over a window; the scaled criterion waits until the drift is below 1e-5 |F|.
+    /// A residual that halves is never a stall; one that stays flat for
+    /// `stall_iterations` is: first a refreeze, a full window later a stop; at first
+    /// order (no limiter to refreeze) at once a stop; 0 switches the watch off.
+    #[test]
+    fn stall_watch_refreezes_then_stops() {
+        let num = Numerics {
+            stall_iterations: 4,
+            ..Numerics::default()
+        };
+        let mut falling = StallWatch::default();
+        for k in 0..20 {
+            let drop = 0.4f64.powi(k);
+            assert_eq!(falling.note(&num, drop), StallAction::Continue);
+        }
+        let mut flat = StallWatch::default();
+        let actions: Vec<_> = (0..10).map(|_| flat.note(&num, 1e-6)).collect();
+        use StallAction::*;
+        let expected = [Continue, Continue, Continue, Continue, Refreeze];
+        assert_eq!(actions[..5], expected);
+        assert_eq!(actions[5..], [Continue, Continue, Continue, Stop, Continue]);
+        let first_order = Numerics { order: 1, ..num };
+        let mut flat = StallWatch::default();
+        let actions: Vec<_> = (0..5).map(|_| flat.note(&first_order, 1e-6)).collect();
+        assert_eq!(actions[4], Stop);
+        let off = Numerics {
+            stall_iterations: 0,
+            ..num
+        };
+        let mut flat = StallWatch::default();
+        assert!((0..100).all(|_| flat.note(&off, 1e-6) == Continue));
+        // A restart (the limiter thawed) forgets the flat stretch.
+        let mut watch = StallWatch::default();
+        (0..4).for_each(|_| _ = watch.note(&num, 1e-6));
+        watch.restart();
+        assert_eq!(watch.note(&num, 1e-6), Continue);
+    }
+
     #[test]
     fn force_settled_scales_with_the_force() {
         let mut s = ForceSettled::new(1e-5, 2);

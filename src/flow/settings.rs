@@ -133,6 +133,10 @@ pub struct Numerics {
     pub max_relative_update: f64,
     /// CFL halvings (restarts from the last good state) before giving up.
     pub max_retries: usize,
+    /// Newton iterations with the limiter frozen (or at first order) in which the
+    /// residual does not halve that make a stall ([`super::control::StallWatch`]);
+    /// 0: never.
+    pub stall_iterations: usize,
     /// A residual this many times above the reference counts as a divergence.
     pub divergence_growth: f64,
 }
@@ -192,6 +196,7 @@ impl Default for Numerics {
             cd_window: 50,
             max_relative_update: 0.2,
             max_retries: 6,
+            stall_iterations: 30,
             divergence_growth: 1e4,
         }
     }

@@ -5,7 +5,7 @@
 
 use std::time::Instant;
 
-use super::control::{Cfl, ForceSettled, GoodState, Handover, Phases};
+use super::control::{Cfl, ForceSettled, GoodState, Handover, Phases, StallAction, StallWatch};
 use super::discretization::Discretization;
 use super::forces::{integrate, Forces};
 use super::friction::{add_friction, LoadSplit, ViscousFields};
@@ -39,6 +39,9 @@ pub enum StopReason {
     ResidualDrop,
     DragSettled,
     MaxIterations,
+    /// Newton's residual stopped falling with the limiter frozen, also after a
+    /// refreeze ([`StallWatch`]).
+    Stalled,
 }
 
 impl StopReason {
@@ -47,7 +50,13 @@ impl StopReason {
             Self::ResidualDrop => "residual-drop",
             Self::DragSettled => "drag-settled",
             Self::MaxIterations => "max-iterations",
+            Self::Stalled => "stalled",
         }
+    }
+
+    /// Whether the solve met one of its convergence criteria.
+    pub fn converged(self) -> bool {
+        matches!(self, Self::ResidualDrop | Self::DragSettled)
     }
 }
 
@@ -290,6 +299,7 @@ fn march(
     let mut good = GoodState::new(&u, &ws.nu_tilde);
     let mut settled = ForceSettled::new(num.cd_tolerance, num.cd_window);
     let mut phases = Phases::new(start != Start::Cold, start != Start::Warm);
+    let (mut stall, mut refreeze) = (StallWatch::default(), false);
     let (mut history, mut forces, mut split) = (Vec::new(), None, None);
     let (mut stop, mut drop, mut iterations) = (StopReason::MaxIterations, f64::NAN, 0);
     while iterations < num.max_iterations {
@@ -298,8 +308,11 @@ fn march(
             cfl.reset_history();
             continue;
         }
-        let opt = pb.options(&phases);
+        let mut opt = pb.options(&phases);
+        let frozen = opt.freeze_limiter;
+        opt.freeze_limiter &= !std::mem::take(&mut refreeze);
         residual(mesh, &pb.disc, &pb.gas, &opt, &u, &mut ws);
+        opt.freeze_limiter = frozen;
         let flow_norm = residual_norm(mesh, &ws.residual, &pb.flux_scale);
         if flow_norm.is_finite() && measure_reference && iterations < 5 {
             reference = Some(reference.map_or(flow_norm, |r: f64| r.max(flow_norm)));
@@ -363,6 +376,21 @@ fn march(
             if forces.as_ref().is_some_and(|f| settled.push(f.force)) {
                 stop = StopReason::DragSettled;
                 break;
+            }
+            let watched = startup.is_none()
+                && num.time_scheme == TimeScheme::Newton
+                && (frozen || !opt.second_order);
+            if !watched {
+                stall.restart();
+            } else {
+                match stall.note(num, drop) {
+                    StallAction::Continue => {}
+                    StallAction::Refreeze => refreeze = true,
+                    StallAction::Stop => {
+                        stop = StopReason::Stalled;
+                        break;
+                    }
+                }
             }
         }
         if iterations % GoodState::EVERY == 0 {

@@ -30,7 +30,7 @@ use super::assembly::{Factor, SingleFactor, SolidModel};
 use super::supports::{rigid_modes, Constraint};
 use super::SolidError;
 use crate::linalg::{block_pcg, Amg, AmgOptions, AmgStats, CsrMatrix, Preconditioner};
-use crate::resources::{available_memory_bytes, estimate_solid_bytes};
+use crate::resources::{available_memory_bytes, estimate_solid_bytes, estimate_solid_mixed_bytes};
 use crate::Vec3;
 
 /// Solves K_c X = B in place (B in, X out) for one constrained stiffness K_c, B a
@@ -59,7 +59,8 @@ pub enum SolverKind {
     /// preconditioning conjugate gradients in double precision: half the factor's
     /// memory, the same answer to the CG tolerance, slower solves.
     Mixed,
-    /// `direct`, or `iterative` when the direct one would not fit in memory.
+    /// `direct`; `mixed` when the direct one would not fit in memory; `iterative`
+    /// when neither would.
     Auto,
 }
 
@@ -74,22 +75,27 @@ impl SolverKind {
         }
     }
 
-    /// `direct` or `iterative` for a model of `dofs` DOFs on this machine.
+    /// The solver `auto` stands for with a model of `dofs` DOFs on this machine.
     pub fn resolve(self, dofs: usize) -> SolverKind {
         self.resolve_within(dofs, available_memory_bytes())
     }
 
-    /// `direct` or `iterative` for `dofs` DOFs and `available` bytes (unknown:
-    /// `direct`): `auto` is `iterative` when 1.1 × the direct estimate exceeds them.
+    /// The solver `auto` stands for with `dofs` DOFs and `available` bytes
+    /// (unknown: `direct`): the first of `direct`, `mixed` whose estimate × 1.1 fits,
+    /// else `iterative`. `mixed` comes before `iterative`: on the fine preset it takes
+    /// 214 s and 5.4 GB for the static solve and 6 modes, `iterative` 6.2 GB for the
+    /// static solve alone and more than an hour for the modes.
     pub fn resolve_within(self, dofs: usize, available: Option<u64>) -> SolverKind {
-        match self {
-            SolverKind::Auto
-                if available.is_some_and(|a| 1.1 * estimate_solid_bytes(dofs) > a as f64) =>
-            {
-                SolverKind::Iterative
-            }
-            SolverKind::Auto => SolverKind::Direct,
-            k => k,
+        if self != SolverKind::Auto {
+            return self;
+        }
+        let fits = |bytes: f64| available.is_none_or(|a| 1.1 * bytes <= a as f64);
+        if fits(estimate_solid_bytes(dofs)) {
+            SolverKind::Direct
+        } else if fits(estimate_solid_mixed_bytes(dofs)) {
+            SolverKind::Mixed
+        } else {
+            SolverKind::Iterative
         }
     }
 }
