@@ -242,6 +242,7 @@ fn solver_summary(setup: &StructureSetup, a: &SolidAnalysis) -> serde_json::Valu
                 "modal_cg_solves": solves,
                 "modal_cg_iterations": iterations,
                 "lanczos_basis": a.modal.basis,
+                "lobpcg_iterations": a.modal.lobpcg_iterations,
             })
         }
     }
@@ -268,8 +269,9 @@ fn solver_line(setup: &StructureSetup, a: &SolidAnalysis) -> String {
         }
         StiffnessSolver::Mixed(s) => format!(
             "mixed (single-precision Cholesky, {:.1} M factor entries; CG {first} iterations \
-             static, {iterations} in {solves} modal solves; Lanczos basis {basis})",
+             static; modes by LOBPCG on the factor, {} iterations)",
             s.nnz() as f64 / 1e6,
+            a.modal.lobpcg_iterations.unwrap_or(0),
         ),
     }
 }

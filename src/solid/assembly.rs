@@ -192,12 +192,35 @@ impl<'m> SolidModel<'m> {
         });
     }
 
-    /// Y = A X column by column for a column-major block X of n-vectors.
+    /// Y = A X for a column-major block X of n-vectors, reading A once: X is
+    /// transposed to rows so that each stored entry multiplies a contiguous row of
+    /// the block (on the fine preset a 9-column product took ≈ 9 single ones).
     pub fn matvec_block(&self, values: &[f64], x: &[f64], y: &mut [f64]) {
         let n = self.dofs();
-        for (xc, yc) in x.chunks(n).zip(y.chunks_mut(n)) {
-            self.matvec(values, xc, yc);
+        let k = x.len() / n.max(1);
+        if k <= 1 {
+            return self.matvec(values, x, y);
         }
+        let cp = self.pattern.symbolic.col_ptr();
+        let ri = self.pattern.symbolic.row_idx();
+        let mut xt = vec![0.0; n * k];
+        xt.par_chunks_mut(k).enumerate().for_each(|(i, row)| {
+            row.iter_mut()
+                .enumerate()
+                .for_each(|(j, v)| *v = x[j * n + i]);
+        });
+        let mut yt = vec![0.0; n * k];
+        yt.par_chunks_mut(k).enumerate().for_each(|(i, acc)| {
+            for p in cp[i]..cp[i + 1] {
+                let (a, xr) = (values[p], &xt[ri[p] * k..(ri[p] + 1) * k]);
+                acc.iter_mut().zip(xr).for_each(|(s, v)| *s += a * v);
+            }
+        });
+        y.par_chunks_mut(n).enumerate().for_each(|(j, col)| {
+            col.iter_mut()
+                .enumerate()
+                .for_each(|(i, v)| *v = yt[i * k + j]);
+        });
     }
 
     /// Values with the rows and columns of `fixed` DOFs zeroed; their diagonal is

@@ -7,6 +7,7 @@
 pub mod assembly;
 pub mod element;
 pub mod loads;
+pub mod lobpcg;
 pub mod material;
 pub mod modal;
 pub mod ordering;

@@ -28,10 +28,12 @@ use faer::{Accum, Mat, MatMut, MatRef, Par};
 use nalgebra::{DMatrix, Matrix6, SymmetricEigen};
 use rayon::prelude::*;
 
-use super::assembly::SolidModel;
+use super::assembly::{SingleFactor, SolidModel};
+use super::lobpcg::{lobpcg, LobpcgOptions, Pencil};
 use super::solver::KcSolver;
 use super::supports::{dot, Constraint};
 use super::SolidError;
+use crate::linalg::Preconditioner;
 
 /// A self-adjoint (in the M-inner product) operator for Lanczos.
 pub trait ModalOperator: Sync {
@@ -77,11 +79,14 @@ pub struct Eigenpairs {
     pub omega2: Vec<f64>,
     /// M-orthonormal eigenvectors.
     pub vectors: Vec<Vec<f64>>,
-    /// Final basis size (number of operator applications ≈ this).
+    /// Final Lanczos basis size (number of operator applications ≈ this; 0 for
+    /// LOBPCG).
     pub basis: usize,
+    /// LOBPCG iterations ([`super::lobpcg`]; None for Lanczos).
+    pub lobpcg_iterations: Option<usize>,
 }
 
-fn random_vector(n: usize, state: &mut u64) -> Vec<f64> {
+pub(super) fn random_vector(n: usize, state: &mut u64) -> Vec<f64> {
     (0..n)
         .map(|_| {
             *state = state
@@ -199,6 +204,7 @@ pub fn shift_invert_lanczos(
             omega2: vec![],
             vectors: vec![],
             basis: 0,
+            lobpcg_iterations: None,
         });
     }
     let max_basis = opts.max_basis.min(n);
@@ -303,13 +309,14 @@ fn ritz(v: &Basis, pairs: &[(f64, Vec<f64>)], sigma: f64, basis: usize) -> Eigen
         omega2: modes.iter().map(|m| m.0).collect(),
         vectors: modes.into_iter().map(|m| m.1).collect(),
         basis,
+        lobpcg_iterations: None,
     }
 }
 
 /// Op = (K_c − σ M_c)⁻¹ M_c for clamped supports (rows of fixed DOFs removed).
 struct ClampedOp<'a> {
     model: &'a SolidModel<'a>,
-    mc: Vec<f64>,
+    mc: &'a [f64],
     solver: &'a dyn KcSolver,
 }
 
@@ -318,11 +325,11 @@ impl ModalOperator for ClampedOp<'_> {
         self.model.dofs()
     }
     fn apply(&self, x: &[f64], y: &mut [f64]) -> Result<(), SolidError> {
-        self.model.matvec_block(&self.mc, x, y);
+        self.model.matvec_block(self.mc, x, y);
         self.solver.solve(y)
     }
     fn mass(&self, x: &[f64], y: &mut [f64]) {
-        self.model.matvec(&self.mc, x, y);
+        self.model.matvec(self.mc, x, y);
     }
 }
 
@@ -401,6 +408,70 @@ impl ModalOperator for FreeOp<'_> {
     }
 }
 
+/// (K_c, M_c) of clamped supports for LOBPCG, preconditioned by the single-precision
+/// factor of K_c (the fixed DOFs held at zero).
+struct ClampedPencil<'a> {
+    model: &'a SolidModel<'a>,
+    kc: &'a [f64],
+    mc: &'a [f64],
+    fixed: Vec<bool>,
+    factor: &'a SingleFactor,
+}
+
+impl Pencil for ClampedPencil<'_> {
+    fn dim(&self) -> usize {
+        self.model.dofs()
+    }
+    fn stiffness(&self, x: &[f64], y: &mut [f64]) {
+        self.model.matvec_block(self.kc, x, y);
+    }
+    fn mass(&self, x: &[f64], y: &mut [f64]) {
+        self.model.matvec_block(self.mc, x, y);
+    }
+    fn precondition(&self, x: &mut [f64]) -> Result<(), SolidError> {
+        let n = self.dim();
+        let zero_fixed = |x: &mut [f64]| {
+            x.iter_mut()
+                .enumerate()
+                .filter(|(i, _)| self.fixed[i % n])
+                .for_each(|(_, v)| *v = 0.0)
+        };
+        zero_fixed(x);
+        let r = x.to_vec();
+        self.factor.apply_block(n, &r, x);
+        zero_fixed(x);
+        Ok(())
+    }
+}
+
+/// (K, M) of the free–free body for LOBPCG, the rigid modes deflated:
+/// T = P K_s⁻¹ Pᵀ with the single-precision factor of K_s.
+struct FreePencil<'a> {
+    model: &'a SolidModel<'a>,
+    factor: &'a SingleFactor,
+    deflation: Deflation,
+}
+
+impl Pencil for FreePencil<'_> {
+    fn dim(&self) -> usize {
+        self.model.dofs()
+    }
+    fn stiffness(&self, x: &[f64], y: &mut [f64]) {
+        self.model.matvec_block(&self.model.k, x, y);
+    }
+    fn mass(&self, x: &[f64], y: &mut [f64]) {
+        self.model.matvec_block(&self.model.m, x, y);
+    }
+    fn precondition(&self, x: &mut [f64]) -> Result<(), SolidError> {
+        let n = self.dim();
+        self.deflation.sandwich(x, n, |v| {
+            let r = v.to_vec();
+            self.factor.apply_block(n, &r, v);
+            Ok(())
+        })
+    }
+}
+
 /// Natural modes of the supported rod.
 #[derive(Debug, Clone)]
 pub struct ModalSolution {
@@ -412,14 +483,17 @@ pub struct ModalSolution {
     pub rigid_modes: usize,
     /// Relative residuals ‖K φ − ω² M φ‖ / ‖K φ‖.
     pub residuals: Vec<f64>,
-    /// Lanczos basis size.
+    /// Lanczos basis size (0 when LOBPCG found the modes).
     pub basis: usize,
+    /// LOBPCG iterations (`[solid] solver = "mixed"`; None for Lanczos).
+    pub lobpcg_iterations: Option<usize>,
 }
 
 impl SolidModel<'_> {
     /// The lowest `modes` elastic modes under `c` by shift-invert Lanczos, with
     /// `solver` solving the constrained stiffness `kc` (σ = 0: the static
-    /// factorization is reused; an iterative solver is run to its tolerance).
+    /// factorization is reused; an iterative solver is run to its tolerance); by
+    /// LOBPCG on the single-precision factor of a `mixed` solver.
     pub fn modes(
         &self,
         c: &Constraint,
@@ -430,22 +504,50 @@ impl SolidModel<'_> {
         let opts = LanczosOptions::new(modes);
         match c {
             Constraint::Fixed { .. } => {
-                let mc = self.constrained(&self.m, &c.mask(self.dofs()), false);
-                let op = ClampedOp {
-                    model: self,
-                    mc,
-                    solver,
+                let fixed = c.mask(self.dofs());
+                let mc = self.constrained(&self.m, &fixed, false);
+                let pairs = match solver.single_factor() {
+                    Some(factor) => {
+                        let pencil = ClampedPencil {
+                            model: self,
+                            kc,
+                            mc: &mc,
+                            fixed,
+                            factor,
+                        };
+                        lobpcg(&pencil, LobpcgOptions::new(modes))?
+                    }
+                    None => {
+                        let op = ClampedOp {
+                            model: self,
+                            mc: &mc,
+                            solver,
+                        };
+                        shift_invert_lanczos(&op, 0.0, opts)?
+                    }
                 };
-                let pairs = shift_invert_lanczos(&op, 0.0, opts)?;
-                Ok(self.modal_solution(pairs, kc, &op.mc, 0))
+                Ok(self.modal_solution(pairs, kc, &mc, 0))
             }
             Constraint::InertiaRelief(_) => {
-                let op = FreeOp {
-                    model: self,
-                    solver,
-                    deflation: Deflation::new(self, c)?,
+                let deflation = Deflation::new(self, c)?;
+                let pairs = match solver.single_factor() {
+                    Some(factor) => {
+                        let pencil = FreePencil {
+                            model: self,
+                            factor,
+                            deflation,
+                        };
+                        lobpcg(&pencil, LobpcgOptions::new(modes))?
+                    }
+                    None => {
+                        let op = FreeOp {
+                            model: self,
+                            solver,
+                            deflation,
+                        };
+                        shift_invert_lanczos(&op, 0.0, opts)?
+                    }
                 };
-                let pairs = shift_invert_lanczos(&op, 0.0, opts)?;
                 Ok(self.modal_solution(pairs, &self.k, &self.m, 6))
             }
         }
@@ -484,6 +586,7 @@ impl SolidModel<'_> {
             rigid_modes: rigid,
             residuals,
             basis: pairs.basis,
+            lobpcg_iterations: pairs.lobpcg_iterations,
         }
     }
 }

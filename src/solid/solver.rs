@@ -37,6 +37,13 @@ use crate::Vec3;
 /// column-major block of `rhs.len() / n` right-hand sides (n = the DOFs).
 pub trait KcSolver: Sync {
     fn solve(&self, rhs: &mut [f64]) -> Result<(), SolidError>;
+
+    /// The single-precision factor of a `mixed` solver, with which the modes are
+    /// found by LOBPCG (one factor solve per iteration) instead of by Lanczos over
+    /// CG solves.
+    fn single_factor(&self) -> Option<&SingleFactor> {
+        None
+    }
 }
 
 impl KcSolver for Factor {
@@ -309,6 +316,10 @@ impl KcSolver for MixedSolver {
         self.cg
             .solve(&self.a, &self.factor, Self::TOL, Self::MAX_ITERATIONS, rhs)
     }
+
+    fn single_factor(&self) -> Option<&SingleFactor> {
+        Some(&self.factor)
+    }
 }
 
 /// The symmetric matrix of values `v` in pattern order as CSR (row i of a
@@ -379,6 +390,13 @@ impl KcSolver for StiffnessSolver {
             Self::Direct(f) => f.solve(rhs),
             Self::Iterative(s) => s.solve(rhs),
             Self::Mixed(s) => s.solve(rhs),
+        }
+    }
+
+    fn single_factor(&self) -> Option<&SingleFactor> {
+        match self {
+            Self::Mixed(s) => s.single_factor(),
+            _ => None,
         }
     }
 }
