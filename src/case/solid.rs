@@ -7,7 +7,7 @@
 //! mesh = "coarse"             # built-in mesh preset: "coarse", "medium", "fine"
 //! solver = "direct"           # "direct" (sparse Cholesky, default), "mixed" (CG on
 //!                             #   a single-precision Cholesky factor: 0.7 the memory,
-//!                             #   a quarter less factorisation, slower solves), "iterative"
+//!                             #   modes by LOBPCG on that factor, slower solves), "iterative"
 //!                             #   (AMG-preconditioned CG, also in the Lanczos modes)
 //!                             #   or "auto" (direct; mixed if direct would not fit in
 //!                             #   memory, iterative if neither would)

@@ -148,8 +148,8 @@ pub enum StallAction {
     Stop,
 }
 
-/// The stall watch of Newton with the limiter frozen (or at first order), where the
-/// residual is smooth and each iteration should lower it: `stall_iterations`
+/// The stall watch of Newton with the limiter frozen (or at first order) and a CFL
+/// near its cap, where the residual is smooth and each iteration should lower it: `stall_iterations`
 /// iterations without the best residual halving make a stall. The first stall
 /// refreezes the limiter at the current state (a limiter frozen on a transient
 /// can leave a switch, such as the positivity fallback, chattering: the medium rod
@@ -173,6 +173,13 @@ impl Default for StallWatch {
 }
 
 impl StallWatch {
+    /// The fraction of the CFL cap above which an iteration counts as a Newton
+    /// step that should lower the residual. Below it the pseudo-time step sets the
+    /// pace: the SA flat plate of `tests/flow_sa_plate.rs` holds a drop of ≈ 1e-3
+    /// for 300 iterations at CFL 100–260 (its linear solves failing and cutting the
+    /// CFL) and then converges. The medium rod's cycle above ran at 2·10⁵–10⁶.
+    pub const NEWTON_CFL: f64 = 1e-2;
+
     /// Records the residual drop of a watched iteration.
     pub fn note(&mut self, num: &Numerics, drop: f64) -> StallAction {
         if num.stall_iterations == 0 {

@@ -379,7 +379,8 @@ fn march(
             }
             let watched = startup.is_none()
                 && num.time_scheme == TimeScheme::Newton
-                && (frozen || !opt.second_order);
+                && (frozen || !opt.second_order)
+                && cfl.cfl >= StallWatch::NEWTON_CFL * cfl.cap;
             if !watched {
                 stall.restart();
             } else {

@@ -21,7 +21,8 @@
 //! AMG-preconditioned CG solve to ‖r‖ ≤ 10⁻¹⁰ ‖b‖ (src/solid/solver.rs): the
 //! Krylov relation then holds to that accuracy, and the Ritz values agree with the
 //! direct solve's to ≈ 10⁻⁹ (docs/scaling.md: LOBPCG preconditioned by one V-cycle
-//! was tried and needed several times more V-cycles).
+//! was tried and needed several times more V-cycles). With `"mixed"` the modes
+//! come from LOBPCG on its single-precision factor instead ([`super::lobpcg`]).
 
 use faer::linalg::matmul::matmul;
 use faer::{Accum, Mat, MatMut, MatRef, Par};

@@ -64,7 +64,8 @@ pub enum SolverKind {
     Iterative,
     /// Sparse Cholesky in single precision of the diagonally scaled stiffness,
     /// preconditioning conjugate gradients in double precision: half the factor's
-    /// memory, the same answer to the CG tolerance, slower solves.
+    /// memory, the same answer to the CG tolerance, slower solves; the modes by
+    /// LOBPCG preconditioned by the factor ([`super::lobpcg`]).
     Mixed,
     /// `direct`; `mixed` when the direct one would not fit in memory; `iterative`
     /// when neither would.
