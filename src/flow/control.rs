@@ -149,8 +149,9 @@ pub enum StallAction {
 }
 
 /// The stall watch of Newton with the limiter frozen (or at first order) and a CFL
-/// near its cap, where the residual is smooth and each iteration should lower it: `stall_iterations`
-/// iterations without the best residual halving make a stall. The first stall
+/// near its cap, where the residual is smooth and each iteration should lower it:
+/// `stall_iterations` iterations without the best residual halving make a stall.
+/// The first stall
 /// refreezes the limiter at the current state (a limiter frozen on a transient
 /// can leave a switch, such as the positivity fallback, chattering: the medium rod
 /// frozen 2 iterations after the hand-over cycled with period 5 between 2.7e-7 and
@@ -465,9 +466,6 @@ mod tests {
         assert!(!never.limiter_frozen(&off));
     }
 
-    /// At α = 0 the force is a small axial drag: an absolute tolerance of 1e-5 on
-    /// C_D (the former criterion) would stop while C_D = 0.05 still drifts 1.2 %
-    /// over a window; the scaled criterion waits until the drift is below 1e-5 |F|.
     /// A residual that halves is never a stall; one that stays flat for
     /// `stall_iterations` is: first a refreeze, a full window later a stop; at first
     /// order (no limiter to refreeze) at once a stop; 0 switches the watch off.
@@ -505,6 +503,9 @@ mod tests {
         assert_eq!(watch.note(&num, 1e-6), Continue);
     }
 
+    /// At α = 0 the force is a small axial drag: an absolute tolerance of 1e-5 on
+    /// C_D (the former criterion) would stop while C_D = 0.05 still drifts 1.2 %
+    /// over a window; the scaled criterion waits until the drift is below 1e-5 |F|.
     #[test]
     fn force_settled_scales_with_the_force() {
         let mut s = ForceSettled::new(1e-5, 2);

@@ -397,6 +397,21 @@ impl SingleFactor {
     pub fn nnz(&self) -> usize {
         self.factor.nnz()
     }
+
+    /// x ← S (L Lᵀ)⁻¹ S x for a column-major block x, in one triangular solve (the
+    /// factor read once for all columns).
+    pub fn solve_in_place(&self, x: &mut [f64]) {
+        let n = self.scale.len();
+        let mut y: Vec<f32> = x
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (v * self.scale[i % n]) as f32)
+            .collect();
+        self.factor.solve_in_place(&mut y);
+        for (i, (x, y)) in x.iter_mut().zip(&y).enumerate() {
+            *x = f64::from(*y) * self.scale[i % n];
+        }
+    }
 }
 
 impl Preconditioner for SingleFactor {
@@ -404,18 +419,10 @@ impl Preconditioner for SingleFactor {
         self.apply_block(r.len(), r, z);
     }
 
-    /// The whole block in one triangular solve (the factor read once for all).
+    /// The whole block in one triangular solve.
     fn apply_block(&self, _n: usize, r: &[f64], z: &mut [f64]) {
-        let n = self.scale.len();
-        let mut y: Vec<f32> = r
-            .iter()
-            .enumerate()
-            .map(|(i, v)| (v * self.scale[i % n]) as f32)
-            .collect();
-        self.factor.solve_in_place(&mut y);
-        for (i, (z, y)) in z.iter_mut().zip(&y).enumerate() {
-            *z = f64::from(*y) * self.scale[i % n];
-        }
+        z.copy_from_slice(r);
+        self.solve_in_place(z);
     }
 }
 

@@ -34,7 +34,6 @@ use super::lobpcg::{lobpcg, LobpcgOptions, Pencil};
 use super::solver::KcSolver;
 use super::supports::{dot, Constraint};
 use super::SolidError;
-use crate::linalg::Preconditioner;
 
 /// A self-adjoint (in the M-inner product) operator for Lanczos.
 pub trait ModalOperator: Sync {
@@ -429,18 +428,15 @@ impl Pencil for ClampedPencil<'_> {
     fn mass(&self, x: &[f64], y: &mut [f64]) {
         self.model.matvec_block(self.mc, x, y);
     }
+    /// The fixed DOFs' rows and columns of K_c are decoupled (diagonal only), so
+    /// zeroing them after the solve leaves the free DOFs' answer exact.
     fn precondition(&self, x: &mut [f64]) -> Result<(), SolidError> {
         let n = self.dim();
-        let zero_fixed = |x: &mut [f64]| {
-            x.iter_mut()
-                .enumerate()
-                .filter(|(i, _)| self.fixed[i % n])
-                .for_each(|(_, v)| *v = 0.0)
-        };
-        zero_fixed(x);
-        let r = x.to_vec();
-        self.factor.apply_block(n, &r, x);
-        zero_fixed(x);
+        self.factor.solve_in_place(x);
+        x.iter_mut()
+            .enumerate()
+            .filter(|(i, _)| self.fixed[i % n])
+            .for_each(|(_, v)| *v = 0.0);
         Ok(())
     }
 }
@@ -466,8 +462,7 @@ impl Pencil for FreePencil<'_> {
     fn precondition(&self, x: &mut [f64]) -> Result<(), SolidError> {
         let n = self.dim();
         self.deflation.sandwich(x, n, |v| {
-            let r = v.to_vec();
-            self.factor.apply_block(n, &r, v);
+            self.factor.solve_in_place(v);
             Ok(())
         })
     }

@@ -91,7 +91,7 @@ impl SolverKind {
     /// The solver `auto` stands for with `dofs` DOFs and `available` bytes
     /// (unknown: `direct`): the first of `direct`, `mixed` whose estimate × 1.1 fits,
     /// else `iterative`. `mixed` comes before `iterative`: on the fine preset it takes
-    /// 214 s and 5.4 GB for the static solve and 6 modes, `iterative` 6.2 GB for the
+    /// 103 s and 5.8 GB for the static solve and 6 modes, `iterative` 6.2 GB for the
     /// static solve alone and more than an hour for the modes.
     pub fn resolve_within(self, dofs: usize, available: Option<u64>) -> SolverKind {
         if self != SolverKind::Auto {
