@@ -22,19 +22,40 @@ struct Cylinder {
     converged: bool,
 }
 
-fn cylinder(flux: FluxScheme) -> Cylinder {
+/// How a cylinder test marches: the scheme and the residual drop to reach.
+struct March {
+    time_scheme: TimeScheme,
+    residual_drop: f64,
+}
+
+/// Newton–Krylov to machine precision (the default flux).
+const NEWTON: March = March {
+    time_scheme: TimeScheme::Newton,
+    residual_drop: 1e-10,
+};
+
+/// Defect-correction GMRES (first-order Jacobian, LU-SGS preconditioner) to 1e-10:
+/// on this slab SLAU2's Newton path leaves its LU-SGS start-up with near-vacuum
+/// cells in the bow shock and does not recover (measured), while GMRES converges.
+const GMRES_TIGHT: March = March {
+    time_scheme: TimeScheme::Gmres,
+    residual_drop: 1e-10,
+};
+
+fn cylinder(flux: FluxScheme, march: March) -> Cylinder {
     let radius = 0.002; // m (the rod's mean radius)
     let (nr, nt) = (48usize, 72usize);
     let span = 0.05 * radius;
     let mesh = cylinder_slab(radius, nr, nt, span);
     let fs = air(5.253, 101325.0, 288.15, Vec3::x());
-    // Second order. Jacobian-free GMRES: on this one-cell slab LU-SGS alone stays
-    // near a 4e-2 residual drop for 800 iterations (measured). K = 1 with L = R:
-    // K = 0.3 (the rod default, where h/L at the shock is ≈ 3× larger) clips the
-    // smooth stagnation maximum by a further 0.1 % here.
+    // Second order. On this one-cell slab LU-SGS alone stays near a 4e-2 residual
+    // drop for 800 iterations (measured). K = 1 with L = R: K = 0.3 (the rod
+    // default, where h/L at the shock is ≈ 3× larger) clips the smooth stagnation
+    // maximum by a further 0.1 % here.
     let numerics = Numerics {
         flux,
-        time_scheme: TimeScheme::Gmres,
+        time_scheme: march.time_scheme,
+        residual_drop: march.residual_drop,
         limiter_k: 1.0,
         limiter_length: radius,
         max_iterations: 800,
@@ -150,8 +171,8 @@ fn assert_drag(c: &Cylinder) {
 
 /// Converged, stagnation Cp within `cp_tolerance` of Rayleigh's pitot value, smooth
 /// shock (no carbuncle), Newtonian drag.
-fn assert_cylinder(flux: FluxScheme, cp_tolerance: f64) {
-    let c = cylinder(flux);
+fn assert_cylinder(flux: FluxScheme, march: March, cp_tolerance: f64) {
+    let c = cylinder(flux, march);
     assert!(c.converged);
     assert!(
         (c.cp_max / 1.8116 - 1.0).abs() < cp_tolerance,
@@ -162,10 +183,11 @@ fn assert_cylinder(flux: FluxScheme, cp_tolerance: f64) {
     assert_drag(&c);
 }
 
-/// The default flux: pitot pressure within 1 % (issue acceptance).
+/// The default flux, Newton to a residual drop of 1e-10: pitot pressure within 1 %
+/// (issue acceptance).
 #[test]
 fn cylinder_at_mach_5_25_has_the_pitot_pressure_and_no_carbuncle() {
-    assert_cylinder(FluxScheme::default(), 0.01);
+    assert_cylinder(FluxScheme::default(), NEWTON, 0.01);
 }
 
 /// SLAU2, the carbuncle-free AUSM-family flux. Its stagnation Cp is 1.2 % low on
@@ -173,13 +195,19 @@ fn cylinder_at_mach_5_25_has_the_pitot_pressure_and_no_carbuncle() {
 /// smooth maximum); 2 % is asked.
 #[test]
 fn slau2_cylinder_is_carbuncle_free() {
-    assert_cylinder(FluxScheme::Slau2, 0.02);
+    assert_cylinder(FluxScheme::Slau2, GMRES_TIGHT, 0.02);
 }
 
 /// HLLC with its anti-diffusion control (blended towards HLL where the pressure
 /// sensor sees a shock). Its stagnation Cp is 1.4 % *above* pitot on this grid
 /// (1.8364), an error of the size of SLAU2's 1.2 % below; 2 % is asked, as of SLAU2.
+/// To 1e-6 only: below it HLLC holds 1e-6 … 3e-5 for thousands of iterations, the
+/// residual in a few cells of the rear recompression near the axis.
 #[test]
 fn hllc_cylinder_is_carbuncle_free() {
-    assert_cylinder(FluxScheme::Hllc, 0.02);
+    let loose = March {
+        time_scheme: TimeScheme::Gmres,
+        residual_drop: 1e-6,
+    };
+    assert_cylinder(FluxScheme::Hllc, loose, 0.02);
 }

@@ -111,29 +111,61 @@ impl Phases {
 }
 
 /// When Newton takes over from its LU-SGS start-up: in the second-order phase, once
-/// the residual has fallen to `newton_switch` × its peak in that phase, or after
-/// [`Self::MAX_LU_SGS`] second-order iterations if LU-SGS stalls. While the
+/// the residual has fallen to `newton_switch` × its peak in that phase, for the
+/// Euler equations once LU-SGS stalls (its best residual has not halved in
+/// [`Self::STALL`] iterations), or after [`Self::MAX_LU_SGS`] second-order
+/// iterations. While the
 /// bow shock settles and the limiter switches, a Newton step lowers the coarse rod's
 /// residual by only ≈ 0.7 for the cost of ≈ 20 LU-SGS steps, which lower it by
 /// ≈ 0.93 each; Newton pays once the iteration nears its quadratic end-game.
-#[derive(Debug, Clone, Copy, Default)]
+#[derive(Debug, Clone, Copy)]
 pub struct Handover {
     peak: f64,
     iterations: usize,
+    best: f64,
+    since_best: usize,
+    on_stall: bool,
 }
 
 impl Handover {
-    /// Most second-order LU-SGS iterations (the rod presets need 48 to 76; on the
-    /// one-cell cylinder slab LU-SGS stalls near 4e-2 and never gets there).
+    /// Most second-order LU-SGS iterations (the rod presets need 48 to 76).
     pub const MAX_LU_SGS: usize = 150;
+    /// Second-order LU-SGS iterations without the best residual halving that make a
+    /// stall. The rod presets halve it every 10–15 iterations; on the one-cell
+    /// cylinder slab LU-SGS creeps (−1 % per iteration) and drifts towards a state
+    /// with near-vacuum cells in the bow shock, from which Newton does not recover
+    /// when it takes over after the 150 iterations (stalled at 4e-2), while from
+    /// the stall 20 iterations in it converges to 1e-10.
+    pub const STALL: usize = 20;
+
+    /// `on_stall`: hand over at an LU-SGS stall (the Euler equations). Not for the
+    /// viscous models: the SA flat plate's second-order LU-SGS holds ≈ 1e-3 while
+    /// its boundary layer develops, and Newton taken over there stalls (2.5e-3
+    /// after 473 iterations), where after the 150 iterations it converges.
+    pub fn new(on_stall: bool) -> Self {
+        Self {
+            peak: 0.0,
+            iterations: 0,
+            best: f64::INFINITY,
+            since_best: 0,
+            on_stall,
+        }
+    }
 
     /// Records the residual drop of a second-order iteration; true when Newton
     /// should take over.
     pub fn ready(&mut self, num: &Numerics, drop: f64) -> bool {
         self.peak = self.peak.max(drop);
         self.iterations += 1;
+        if drop < 0.5 * self.best {
+            self.best = drop;
+            self.since_best = 0;
+        } else {
+            self.since_best += 1;
+        }
         num.newton_switch >= 1.0
             || drop <= num.newton_switch * self.peak
+            || (self.on_stall && self.since_best >= Self::STALL)
             || self.iterations > Self::MAX_LU_SGS
     }
 }
@@ -503,6 +535,43 @@ mod tests {
         assert_eq!(watch.note(&num, 1e-6), Continue);
     }
 
+    /// Newton takes over at `newton_switch` of the peak, at an LU-SGS stall
+    /// (the best residual not halved in `Handover::STALL` iterations; not for the
+    /// viscous models), and at the
+    /// latest after `Handover::MAX_LU_SGS` iterations; never before while LU-SGS
+    /// keeps halving its residual above the switch level.
+    #[test]
+    fn handover_at_the_switch_level_or_at_a_stall() {
+        let num = Numerics {
+            newton_switch: 0.02,
+            ..Numerics::default()
+        };
+        let mut falling = Handover::new(true);
+        let ready: Vec<bool> = (0..12)
+            .map(|k| falling.ready(&num, 0.6f64.powi(k)))
+            .collect();
+        // 0.6⁸ = 0.0168 is the first drop at or below 0.02 × 1.
+        assert_eq!(ready.iter().position(|&r| r), Some(8));
+        let mut creeping = Handover::new(true);
+        let first = (0..200)
+            .position(|k| creeping.ready(&num, 0.1 * 0.99f64.powi(k)))
+            .unwrap();
+        assert_eq!(first, Handover::STALL);
+        let mut viscous = Handover::new(false);
+        let first = (0..200)
+            .position(|k| viscous.ready(&num, 0.1 * 0.99f64.powi(k)))
+            .unwrap();
+        assert_eq!(first, Handover::MAX_LU_SGS);
+        let low_switch = Numerics {
+            newton_switch: 1e-6,
+            ..num
+        };
+        let mut halving_slowly = Handover::new(true);
+        let first = (0..500)
+            .position(|k| halving_slowly.ready(&low_switch, 0.5f64.powf(k as f64 / 19.0)))
+            .unwrap();
+        assert_eq!(first, Handover::MAX_LU_SGS);
+    }
     /// At α = 0 the force is a small axial drag: an absolute tolerance of 1e-5 on
     /// C_D (the former criterion) would stop while C_D = 0.05 still drifts 1.2 %
     /// over a window; the scaled criterion waits until the drift is below 1e-5 |F|.

@@ -289,7 +289,7 @@ fn march(
     // cent of a Newton one ([`Handover`]).
     let mut startup = (num.time_scheme == TimeScheme::Newton && !warm)
         .then(|| stepper::for_scheme(TimeScheme::LuSgs, mesh, &pb.disc, num));
-    let mut handover = Handover::default();
+    let mut handover = Handover::new(pb.viscous.is_none());
     let first_scheme = if startup.is_some() {
         TimeScheme::LuSgs
     } else {

@@ -211,8 +211,10 @@ fn io_err(path: &Path, e: impl std::fmt::Display) -> VtuError {
     }
 }
 
-/// Encodes a grid as a binary, zlib-compressed (level 1: half the time of level 6
-/// for 4 % larger files) VTK XML `UnstructuredGrid` document.
+/// Encodes a grid as a binary, zlib-compressed VTK XML `UnstructuredGrid`
+/// document: level 1 of the zlib-rs backend, 0.55 s for the medium rod's fluid
+/// grid against 1.10 s at level 6 and 2.15 s at level 1 of miniz_oxide
+/// (`cargo bench --bench mesh -- vtu`).
 pub fn to_vtu_bytes(g: &VtuGrid) -> Result<Vec<u8>, VtuError> {
     g.check()?;
     let piece = UnstructuredGridPiece {
