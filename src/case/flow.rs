@@ -49,8 +49,9 @@ pub struct FlowSpec {
     /// GMRES Krylov dimension and relative tolerance.
     pub krylov_dim: usize,
     pub krylov_tol: f64,
-    /// `time_scheme = "newton"`: CFL cap, Krylov dimension and relative tolerance.
-    pub newton_cfl: f64,
+    /// `time_scheme = "newton"`: CFL cap (default [`Numerics::default_newton_cfl`]
+    /// of the flux), Krylov dimension and relative tolerance.
+    pub newton_cfl: Option<f64>,
     pub newton_krylov_dim: usize,
     pub newton_krylov_tol: f64,
     /// GMRES restarts of a Newton step whose cycle ends above its tolerance.
@@ -111,7 +112,7 @@ impl Default for FlowSpec {
             sgs_sweeps: n.sgs_sweeps,
             krylov_dim: n.krylov_dim,
             krylov_tol: n.krylov_tol,
-            newton_cfl: n.newton_cfl_max,
+            newton_cfl: None,
             newton_krylov_dim: n.newton_krylov_dim,
             newton_krylov_tol: n.newton_krylov_tol,
             newton_krylov_restarts: n.newton_krylov_restarts,
@@ -160,7 +161,9 @@ impl FlowSpec {
             sgs_sweeps: self.sgs_sweeps,
             krylov_dim: self.krylov_dim,
             krylov_tol: self.krylov_tol,
-            newton_cfl_max: self.newton_cfl,
+            newton_cfl_max: self
+                .newton_cfl
+                .unwrap_or_else(|| Numerics::default_newton_cfl(self.flux)),
             newton_krylov_dim: self.newton_krylov_dim,
             newton_krylov_tol: self.newton_krylov_tol,
             newton_krylov_restarts: self.newton_krylov_restarts,
@@ -191,12 +194,14 @@ pub(super) fn validate_flow(f: &FlowSpec) -> Result<(), (String, String)> {
         ("cfl", f.cfl),
         ("cfl_start", f.cfl_start),
         ("cfl_explicit", f.cfl_explicit),
-        ("newton_cfl", f.newton_cfl),
         ("limiter_k", f.limiter_k),
     ] {
         if !(v.is_finite() && v > 0.0) {
             return bad(key, format!("must be a positive number (got {v})"));
         }
+    }
+    if let Some(c) = f.newton_cfl.filter(|c| !(c.is_finite() && *c > 0.0)) {
+        return bad("newton_cfl", format!("must be a positive number (got {c})"));
     }
     if let Some(g) = f.cfl_growth.filter(|g| !(g.is_finite() && *g >= 1.0)) {
         return bad("cfl_growth", format!("must be >= 1 (got {g})"));
@@ -264,6 +269,25 @@ pub(super) fn validate_flow(f: &FlowSpec) -> Result<(), (String, String)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Newton's CFL cap follows the flux unless the case sets it; a bad value names
+    /// the key.
+    #[test]
+    fn newton_cfl_defaults_by_flux() {
+        let cap = |toml_text: &str| {
+            let f: FlowSpec = toml::from_str(toml_text).unwrap();
+            f.numerics(0.004).newton_cfl_max
+        };
+        assert_eq!(cap(""), 1e6);
+        assert_eq!(cap("flux = \"ausm+up\""), 1e4);
+        assert_eq!(cap("flux = \"ausm+up\"\nnewton_cfl = 1e6"), 1e6);
+        assert_eq!(cap("flux = \"slau2\"\nnewton_cfl = 300.0"), 300.0);
+        let bad = FlowSpec {
+            newton_cfl: Some(0.0),
+            ..Default::default()
+        };
+        assert_eq!(validate_flow(&bad).unwrap_err().0, "flow.newton_cfl");
+    }
 
     #[test]
     fn defaults_and_unknown_keys() {

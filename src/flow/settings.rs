@@ -142,6 +142,21 @@ pub struct Numerics {
 }
 
 impl Numerics {
+    /// Newton's CFL cap when the case gives none: 10⁶, but 10⁴ for AUSM+-up. On the
+    /// coarse rod at second order AUSM+-up reached 8e-6 at CFL 10⁶ and then cycled
+    /// between 5e-6 and 1e-4 with period ≈ 2 (limiter frozen, no positivity
+    /// fallback face, the linear solves alternating between 0.07 and 0.3): Newton
+    /// overshooting at the kinks of its flux near the slip line behind the large
+    /// end. Capped at 10⁴ it converged to 4.6e-11 in 92 iterations (10³: 142).
+    /// The other fluxes keep 10⁶: at 10⁴ Rusanov took 54 iterations (191 Krylov
+    /// steps) against 53 (177), SLAU2 the same 147, HLLC 108 against 115.
+    pub fn default_newton_cfl(flux: FluxScheme) -> f64 {
+        match flux {
+            FluxScheme::AusmPlusUp => 1e4,
+            _ => 1e6,
+        }
+    }
+
     /// The defaults of the viscous models (`laminar`, `rans-sa`): a shorter Rusanov
     /// start-up (60 iterations instead of 200), a faster CFL growth (1.5 instead of
     /// 1.1 per iteration, also the SER factor of Newton) and a later limiter freeze
@@ -181,7 +196,7 @@ impl Default for Numerics {
             sgs_sweeps: 1,
             krylov_dim: 10,
             krylov_tol: 0.05,
-            newton_cfl_max: 1e6,
+            newton_cfl_max: Self::default_newton_cfl(FluxScheme::default()),
             newton_krylov_dim: 30,
             newton_krylov_tol: 1e-3,
             newton_krylov_restarts: 0,
