@@ -8,6 +8,38 @@ use super::settings::{Numerics, TimeScheme};
 use super::FlowError;
 use crate::Vec3;
 
+/// The lowest residual drop of a stretch of iterations and the iterations since it
+/// last halved: the progress test of the stall rules below.
+#[derive(Debug, Clone, Copy)]
+struct Halving {
+    best: f64,
+    since: usize,
+}
+
+impl Default for Halving {
+    fn default() -> Self {
+        Self {
+            best: f64::INFINITY,
+            since: 0,
+        }
+    }
+}
+
+impl Halving {
+    /// Records `drop`; returns the iterations since the best drop last halved.
+    fn note(&mut self, drop: f64) -> usize {
+        if drop < 0.5 * self.best {
+            *self = Self {
+                best: drop,
+                since: 0,
+            };
+        } else {
+            self.since += 1;
+        }
+        self.since
+    }
+}
+
 /// Start-up phases (skipped on a warm start): 0 = Rusanov first order, 1 = the
 /// chosen flux first order, 2 = the chosen flux at the chosen order. A phase ends
 /// when the residual has dropped by `phase_drop` or its iteration budget is spent.
@@ -19,9 +51,8 @@ pub struct Phases {
     pub iterations: usize,
     /// The residual has stalled below `limiter_freeze_drop` in the last phase.
     dropped_to_freeze: bool,
-    /// The last phase's lowest drop, and the iterations since it last halved.
-    best_drop: f64,
-    since_best: usize,
+    /// The last phase's progress.
+    halving: Halving,
     /// Whether reaching `limiter_freeze_drop` freezes the limiter (not on a warm
     /// start, which begins below it with a limiter not yet relaxed on this state).
     freeze_on_drop: bool,
@@ -35,8 +66,7 @@ impl Phases {
             phase: if skip_startup { 2 } else { 0 },
             iterations: 0,
             dropped_to_freeze: false,
-            best_drop: f64::INFINITY,
-            since_best: 0,
+            halving: Halving::default(),
             freeze_on_drop,
         }
     }
@@ -56,13 +86,8 @@ impl Phases {
         if !self.is_final() || !self.freeze_on_drop {
             return;
         }
-        if drop < 0.5 * self.best_drop {
-            self.best_drop = drop;
-            self.since_best = 0;
-        } else {
-            self.since_best += 1;
-        }
-        if drop <= num.limiter_freeze_drop && self.since_best >= Self::STALL {
+        let since = self.halving.note(drop);
+        if drop <= num.limiter_freeze_drop && since >= Self::STALL {
             self.dropped_to_freeze = true;
         }
     }
@@ -122,8 +147,7 @@ impl Phases {
 pub struct Handover {
     peak: f64,
     iterations: usize,
-    best: f64,
-    since_best: usize,
+    halving: Halving,
     on_stall: bool,
 }
 
@@ -146,8 +170,7 @@ impl Handover {
         Self {
             peak: 0.0,
             iterations: 0,
-            best: f64::INFINITY,
-            since_best: 0,
+            halving: Halving::default(),
             on_stall,
         }
     }
@@ -157,15 +180,10 @@ impl Handover {
     pub fn ready(&mut self, num: &Numerics, drop: f64) -> bool {
         self.peak = self.peak.max(drop);
         self.iterations += 1;
-        if drop < 0.5 * self.best {
-            self.best = drop;
-            self.since_best = 0;
-        } else {
-            self.since_best += 1;
-        }
+        let since = self.halving.note(drop);
         num.newton_switch >= 1.0
             || drop <= num.newton_switch * self.peak
-            || (self.on_stall && self.since_best >= Self::STALL)
+            || (self.on_stall && since >= Self::STALL)
             || self.iterations > Self::MAX_LU_SGS
     }
 }
@@ -188,21 +206,10 @@ pub enum StallAction {
 /// can leave a switch, such as the positivity fallback, chattering: the medium rod
 /// frozen 2 iterations after the hand-over cycled with period 5 between 2.7e-7 and
 /// 1.3e-6 for 400 iterations, at any CFL cap); the second ends the solve.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, Default)]
 pub struct StallWatch {
-    best: f64,
-    since_best: usize,
+    halving: Halving,
     refrozen: bool,
-}
-
-impl Default for StallWatch {
-    fn default() -> Self {
-        Self {
-            best: f64::INFINITY,
-            since_best: 0,
-            refrozen: false,
-        }
-    }
 }
 
 impl StallWatch {
@@ -218,17 +225,13 @@ impl StallWatch {
         if num.stall_iterations == 0 {
             return StallAction::Continue;
         }
-        if drop < 0.5 * self.best {
-            self.best = drop;
-            self.since_best = 0;
+        if self.halving.note(drop) < num.stall_iterations {
             return StallAction::Continue;
         }
-        self.since_best += 1;
-        if self.since_best < num.stall_iterations {
-            return StallAction::Continue;
-        }
-        self.since_best = 0;
-        self.best = drop;
+        self.halving = Halving {
+            best: drop,
+            since: 0,
+        };
         if self.refrozen || num.order < 2 {
             StallAction::Stop
         } else {
@@ -240,8 +243,7 @@ impl StallWatch {
     /// Starts the watch afresh (the iteration is not watched: the limiter is live
     /// or LU-SGS is still marching).
     pub fn restart(&mut self) {
-        self.best = f64::INFINITY;
-        self.since_best = 0;
+        self.halving = Halving::default();
     }
 }
 
