@@ -4,42 +4,50 @@
 //! 1.8751² √(EI/ρA) / (2π L²) (docs/references.md, "Beams").
 
 use aerorod::mesh::box_solid_mesh;
-use aerorod::solid::{loads, results, Constraint, Isotropic, SolidModel, SolidSupport};
+use aerorod::solid::{
+    loads, results, Constraint, Isotropic, SolidModel, SolidSupport, StaticSolution,
+};
 use aerorod::Vec3;
 
 const L: f64 = 0.1;
 const H: f64 = 0.004;
+/// The slender prism's section (L/h = 100).
+const H_SLENDER: f64 = 0.0005;
 
 fn steel() -> Isotropic {
     Isotropic::new(200e9, 0.3, 7850.0).unwrap()
 }
 
-#[test]
-fn cantilever_tip_deflection_and_first_frequency() {
-    let mesh = box_solid_mesh(Vec3::new(L, H, H), [50, 4, 4]).unwrap();
+/// Tip deflection of the cantilever prism L × h × h (mesh `cells`) under a tip load
+/// P, by FEM and by Timoshenko's formula, and the solution.
+fn tip_deflection(h: f64, cells: [usize; 3], p: f64) -> (f64, f64, StaticSolution) {
+    let mesh = box_solid_mesh(Vec3::new(L, h, h), cells).unwrap();
     let mat = steel();
     let model = SolidModel::assemble(&mesh, mat).unwrap();
     let c = Constraint::for_support(&mesh, SolidSupport::ClampedFree).unwrap();
 
     // Tip load P in z as a uniform shear traction on the end face x = L.
-    let p = 10.0;
     let mut f = vec![0.0; model.dofs()];
     let tip = &mesh.face_sets["large_end"];
-    loads::add_traction(&mesh, tip, &mut f, |_, _| Vec3::new(0.0, 0.0, p / (H * H)));
+    loads::add_traction(&mesh, tip, &mut f, |_, _| Vec3::new(0.0, 0.0, p / (h * h)));
     assert!((loads::resultant(&f).z - p).abs() < 1e-12 * p);
     let sol = model.solve(&c, &f).unwrap();
-    let line = results::centreline(&mesh, &sol.u, 25);
+    let line = results::centreline(&mesh, &sol.u, cells[0] / 2);
     let w_tip = line.last().unwrap().w.z;
 
     let (e, nu) = (mat.youngs_modulus, mat.poisson_ratio);
-    let g = mat.mu();
-    let i = H.powi(4) / 12.0;
-    let a = H * H;
+    let i = h.powi(4) / 12.0;
     let kappa = 10.0 * (1.0 + nu) / (12.0 + 11.0 * nu);
-    let w_eb = p * L.powi(3) / (3.0 * e * i);
-    let w_timo = w_eb + p * L / (kappa * g * a);
+    let w_timo = p * L.powi(3) / (3.0 * e * i) + p * L / (kappa * mat.mu() * h * h);
+    (w_tip, w_timo, sol)
+}
+
+#[test]
+fn cantilever_tip_deflection_and_first_frequency() {
+    let p = 10.0;
+    let (w_tip, w_timo, sol) = tip_deflection(H, [50, 4, 4], p);
     let err = (w_tip - w_timo) / w_timo;
-    println!("tip: FEM {w_tip:.6e} m, Timoshenko {w_timo:.6e} m (EB {w_eb:.6e}), error {err:+.3e}");
+    println!("tip: FEM {w_tip:.6e} m, Timoshenko {w_timo:.6e} m, error {err:+.3e}");
     // Acceptance: 1 %. The 3-D clamp (Poisson contraction held) stiffens by O(h/L)².
     assert!(err.abs() < 0.01, "tip deflection error {err}");
     // Equilibrium: the clamp reactions balance the load (to the round-off of
@@ -50,6 +58,11 @@ fn cantilever_tip_deflection_and_first_frequency() {
         sol.reaction_force
     );
 
+    let mesh = box_solid_mesh(Vec3::new(L, H, H), [50, 4, 4]).unwrap();
+    let mat = steel();
+    let model = SolidModel::assemble(&mesh, mat).unwrap();
+    let c = Constraint::for_support(&mesh, SolidSupport::ClampedFree).unwrap();
+    let (e, i, a) = (mat.youngs_modulus, H.powi(4) / 12.0, H * H);
     let kc = model.constrained_stiffness(&c).unwrap();
     let fac = model.factor(&kc).unwrap();
     let modes = model.modes(&c, &kc, &fac, 3).unwrap();
@@ -71,5 +84,26 @@ fn cantilever_tip_deflection_and_first_frequency() {
         modes.residuals.iter().all(|&r| r < 1e-5),
         "{:?}",
         modes.residuals
+    );
+}
+
+/// A slender cantilever (L/h = 200, elements 2 × 0.25 × 0.25 mm) is ill-conditioned:
+/// the residual K u − b of an exact Cholesky solve is the rounding of K u, 5·10⁻⁶
+/// of ‖b‖, which a relative-residual check at 10⁻⁶ rejected as "singular". The
+/// solve is accepted on its backward error, and the (linear-theory) answer is
+/// Timoshenko's.
+#[test]
+fn slender_cantilever_is_solved_to_its_rounding() {
+    let (w_tip, w_timo, sol) = tip_deflection(H_SLENDER, [50, 2, 2], 1.0);
+    let err = (w_tip - w_timo) / w_timo;
+    println!("slender tip: FEM {w_tip:.6e} m, Timoshenko {w_timo:.6e} m, error {err:+.3e}");
+    // 2 × 2 quadratic elements across represent the linear bending strain exactly;
+    // the clamp's held Poisson contraction stiffens by O(h/L)².
+    assert!(err.abs() < 0.01, "tip deflection error {err}");
+    // The reactions are K u − f at the clamp: the same rounding, ≈ 10⁻⁶ of P.
+    assert!(
+        (sol.reaction_force.z + 1.0).abs() < 1e-5,
+        "{:?}",
+        sol.reaction_force
     );
 }

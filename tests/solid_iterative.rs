@@ -90,6 +90,30 @@ fn iterative_frequencies_match_direct() {
     }
 }
 
+/// A clamped–free rod with `mixed`: LOBPCG's residual stalls at its rounding floor
+/// (≈ ε λ_max/λ₁, above its 10⁻¹⁰ tolerance for this support) and is accepted there;
+/// the frequencies are the direct solver's.
+#[test]
+fn mixed_frequencies_of_a_cantilever_rod_match_direct() {
+    let (_, mesh, mat) = setup("coarse");
+    let model = SolidModel::assemble(&mesh, mat).unwrap();
+    let c = Constraint::for_support(&mesh, SolidSupport::ClampedFree).unwrap();
+    let kc = model.constrained_stiffness(&c).unwrap();
+    let direct = StiffnessSolver::new(&model, &kc, &c, SolverKind::Direct).unwrap();
+    let mixed = StiffnessSolver::new(&model, &kc, &c, SolverKind::Mixed).unwrap();
+    let a = model.modes(&c, &kc, &direct, 6).unwrap();
+    let b = model.modes(&c, &kc, &mixed, 6).unwrap();
+    println!("LOBPCG iterations {:?}", b.lobpcg_iterations);
+    for (k, (fa, fb)) in a.frequencies_hz.iter().zip(&b.frequencies_hz).enumerate() {
+        let rel = (fa - fb).abs() / fa;
+        println!(
+            "clamped-free mode {}: {fa:.6} vs {fb:.6} Hz ({rel:.1e})",
+            k + 1
+        );
+        assert!(rel < 1e-6, "mode {}: {rel:.2e}", k + 1);
+    }
+}
+
 /// The AMG of the clamped stiffness carries the rigid-body modes: on every DOF
 /// where K_c annihilates them (away from the clamps) the smoothed prolongator
 /// maps the coarse near-null space exactly onto them, P B_c = B.

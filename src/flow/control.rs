@@ -6,39 +6,8 @@ use super::flux::FluxScheme;
 use super::gas::Cons;
 use super::settings::{Numerics, TimeScheme};
 use super::FlowError;
+use crate::linalg::Halving;
 use crate::Vec3;
-
-/// The lowest residual drop of a stretch of iterations and the iterations since it
-/// last halved: the progress test of the stall rules below.
-#[derive(Debug, Clone, Copy)]
-struct Halving {
-    best: f64,
-    since: usize,
-}
-
-impl Default for Halving {
-    fn default() -> Self {
-        Self {
-            best: f64::INFINITY,
-            since: 0,
-        }
-    }
-}
-
-impl Halving {
-    /// Records `drop`; returns the iterations since the best drop last halved.
-    fn note(&mut self, drop: f64) -> usize {
-        if drop < 0.5 * self.best {
-            *self = Self {
-                best: drop,
-                since: 0,
-            };
-        } else {
-            self.since += 1;
-        }
-        self.since
-    }
-}
 
 /// Start-up phases (skipped on a warm start): 0 = Rusanov first order, 1 = the
 /// chosen flux first order, 2 = the chosen flux at the chosen order. A phase ends
@@ -228,10 +197,7 @@ impl StallWatch {
         if self.halving.note(drop) < num.stall_iterations {
             return StallAction::Continue;
         }
-        self.halving = Halving {
-            best: drop,
-            since: 0,
-        };
+        self.halving = Halving::from(drop);
         if self.refrozen || num.order < 2 {
             StallAction::Stop
         } else {

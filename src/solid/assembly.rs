@@ -192,6 +192,33 @@ impl<'m> SolidModel<'m> {
         });
     }
 
+    /// The normwise backward error of u as a solution of A u = b (values of A in
+    /// pattern order), ‖A u − b‖ / (‖ |A| |u| ‖ + ‖b‖) (the Oettli–Prager bound in
+    /// the 2-norm: Higham, *Accuracy and Stability of Numerical Algorithms*, 2nd ed.,
+    /// SIAM 2002, §7.1). Unlike ‖A u − b‖/‖b‖ it does not grow with the conditioning:
+    /// the residual of a clamped–free rod is the rounding of K u ≫ b (D = 1 mm,
+    /// L = 98 mm: 5·10⁻⁶ of ‖b‖ after an exact Cholesky solve).
+    pub fn backward_error(&self, values: &[f64], u: &[f64], b: &[f64]) -> f64 {
+        let cp = self.pattern.symbolic.col_ptr();
+        let ri = self.pattern.symbolic.row_idx();
+        let (r2, m2) = (0..u.len())
+            .into_par_iter()
+            .map(|i| {
+                let (au, mag) = (cp[i]..cp[i + 1]).fold((0.0, 0.0), |(s, m), p| {
+                    let t = values[p] * u[ri[p]];
+                    (s + t, m + t.abs())
+                });
+                ((au - b[i]).powi(2), mag * mag)
+            })
+            .reduce(|| (0.0, 0.0), |x, y| (x.0 + y.0, x.1 + y.1));
+        let scale = m2.sqrt() + b.iter().map(|v| v * v).sum::<f64>().sqrt();
+        if scale == 0.0 {
+            0.0
+        } else {
+            r2.sqrt() / scale
+        }
+    }
+
     /// Y = A X for a column-major block X of n-vectors, reading A once: X is
     /// transposed to rows so that each stored entry multiplies a contiguous row of
     /// the block (on the fine preset a 9-column product took ≈ 9 single ones).

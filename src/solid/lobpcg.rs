@@ -19,6 +19,18 @@ use nalgebra::{DMatrix, SymmetricEigen};
 use super::modal::{random_vector, Eigenpairs};
 use super::supports::dot;
 use super::SolidError;
+use crate::linalg::Halving;
+
+/// Iterations without the worst residual halving after which LOBPCG stops at its
+/// rounding floor, if that lies below [`FLOOR_MAX`] (twice as many above it end
+/// the iteration with an error). The floor of
+/// ‖T (K x − λ M x)‖_M is the rounding of K x against λ M x, ≈ ε λ_max/λ₁: on a
+/// clamped–free rod of the paper's size (D = 3 mm, coarse mesh) it is 2–9·10⁻¹⁰,
+/// above the 10⁻¹⁰ tolerance, reached after 5 iterations and held for 200.
+const STALL: usize = 8;
+/// The highest rounding floor accepted: the eigenvalues are then within ≈ 10⁻¹⁴
+/// (the square of the residual) and the shapes within 10⁻⁷.
+const FLOOR_MAX: f64 = 1e-7;
 
 /// The pencil (K, M) on the working space, with its preconditioner.
 pub trait Pencil: Sync {
@@ -121,6 +133,7 @@ pub fn lobpcg(op: &dyn Pencil, opts: LobpcgOptions) -> Result<Eigenpairs, SolidE
     let mut start: Vec<f64> = (0..b).flat_map(|_| random_vector(n, &mut state)).collect();
     op.precondition(&mut start)?;
     let mut basis = vec![Block::new(op, start)];
+    let mut progress = Halving::default();
     for it in 0..=opts.max_iterations {
         let (theta, c) = rayleigh_ritz(&basis, n, b)?;
         // Every block's images are computed afresh: images carried through the
@@ -142,7 +155,17 @@ pub fn lobpcg(op: &dyn Pencil, opts: LobpcgOptions) -> Result<Eigenpairs, SolidE
             .take(opts.modes)
             .map(|(a, b)| dot(a, b).max(0.0).sqrt())
             .fold(0.0, f64::max);
-        if worst <= opts.tol {
+        let since = progress.note(worst);
+        if since >= 2 * STALL {
+            return Err(SolidError::Modal(format!(
+                "LOBPCG stalled at a residual of {:.1e} for {since} iterations (tolerance \
+                 {:.0e}): the single-precision factor is too inaccurate for this stiffness; \
+                 use `[solid] solver = \"direct\"`",
+                progress.best(),
+                opts.tol
+            )));
+        }
+        if worst <= opts.tol || (since >= STALL && progress.best() <= FLOOR_MAX) {
             return Ok(Eigenpairs {
                 omega2: theta[..opts.modes].to_vec(),
                 vectors: x

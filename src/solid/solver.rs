@@ -11,16 +11,13 @@
 //!   Cholesky factor of the diagonally scaled K_c computed in single precision
 //!   (same ordering): mixed-precision refinement (Higham, *Accuracy and
 //!   Stability of Numerical Algorithms*, 2nd ed., SIAM 2002, ch. 12) with CG in
-//!   place of plain refinement, which would need κ(K_c)·u_single < 1. Fine rod preset (436 k DOFs,
-//!   clamped–clamped, 6 modes, idle machine, back to back with `direct`):
-//!   factorisation 44.7 s against 61.2 s, peak 5.36 GB against 7.80 GB, but each
-//!   solve takes ≈ 11 CG iterations to 10⁻¹⁰ (static 9.2 s against 1.3 s, modes
-//!   152 s against 19 s): a memory option, not a faster one.
+//!   place of plain refinement, which would need κ(K_c)·u_single < 1; the modes by
+//!   LOBPCG preconditioned by the same factor ([`super::lobpcg`]). Fine rod preset
+//!   (436 k DOFs, clamped–clamped, 6 modes, back to back with `direct`): 102.8 s
+//!   and 5.77 GB against 124.4 s and 7.78 GB (docs/scaling.md).
 //! * `auto`: `direct` unless its estimated peak memory (src/resources.rs) exceeds the
-//!   memory available, then `iterative`: measured on the fine rod preset (436 k
-//!   DOFs, docs/scaling.md) the iterative path needs less memory (6.2 GB against
-//!   8.0 GB, static only) but is slower (AMG set-up + CG 312 s against 305 s for
-//!   factorization + solve, and each Lanczos step of the modes is a CG solve).
+//!   memory available, then `mixed` if that fits, else `iterative` (slower, but
+//!   its memory grows like nnz(K)).
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 

@@ -452,16 +452,16 @@ impl SolidModel<'_> {
         }
         let mut u = b.clone();
         solver.solve(&mut u)?;
-        // Residual of the constrained system: a near-singular factor shows here.
-        let mut ku = vec![0.0; n];
-        self.matvec(kc, &u, &mut ku);
-        let res = norm(&ku.iter().zip(&b).map(|(x, y)| x - y).collect::<Vec<_>>());
-        if res.is_nan() || res > 1e-6 * norm(&b).max(f64::MIN_POSITIVE) {
-            return Err(SolidError::NotPositiveDefinite(format!(
-                "relative residual {:.1e} after the solve",
-                res / norm(&b)
+        let eta = self.backward_error(kc, &u, &b);
+        if eta.is_nan() || eta > MAX_BACKWARD_ERROR {
+            return Err(SolidError::Sparse(format!(
+                "the static solve is inaccurate: normwise backward error {eta:.1e} (at most \
+                 {MAX_BACKWARD_ERROR:.0e}); the stiffness is too ill-conditioned for the solver \
+                 (very slender or stretched elements: refine the solid mesh along the axis, or \
+                 use `[solid] solver = \"direct\"`)"
             )));
         }
+        let mut ku = vec![0.0; n];
         self.matvec(&self.k, &u, &mut ku);
         let mut reactions = vec![0.0; n];
         for i in (0..n).filter(|&i| mask[i]) {
@@ -493,6 +493,10 @@ impl SolidModel<'_> {
         })
     }
 }
+
+/// Largest normwise backward error of a static solve that is accepted. A backward-
+/// stable Cholesky solve gives ≈ 10⁻¹⁵, CG to 10⁻¹⁰ of ‖b‖ at most 10⁻¹⁰.
+const MAX_BACKWARD_ERROR: f64 = 1e-8;
 
 /// Connected parts of the mesh: the part of each node (`usize::MAX` for a node in
 /// no element) and the number of parts (union–find over element connectivity).
@@ -541,8 +545,4 @@ fn diagonal(model: &SolidModel<'_>, values: &[f64]) -> Vec<f64> {
 
 pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
-pub(crate) fn norm(a: &[f64]) -> f64 {
-    dot(a, a).sqrt()
 }
