@@ -11,6 +11,7 @@
 mod common;
 
 use aerorod::mesh::{rod_solid_mesh, RodSolidResolution};
+use aerorod::solid::modal::ModalSolution;
 use aerorod::solid::supports::rigid_modes;
 use aerorod::solid::{
     Constraint, IterativeSolver, KcSolver, SolidModel, SolidSupport, SolverKind, StiffnessSolver,
@@ -72,22 +73,33 @@ fn iterative_frequencies_match_direct() {
         .into_iter()
         .flat_map(|s| CG_SOLVERS.map(|k| (s, k)))
     {
-        let c = Constraint::for_support(&mesh, support).unwrap();
-        let kc = model.constrained_stiffness(&c).unwrap();
-        let direct = StiffnessSolver::new(&model, &kc, &c, SolverKind::Direct).unwrap();
-        let iterative = StiffnessSolver::new(&model, &kc, &c, kind).unwrap();
-        let a = model.modes(&c, &kc, &direct, 6).unwrap();
-        let b = model.modes(&c, &kc, &iterative, 6).unwrap();
-        assert_eq!(b.frequencies_hz.len(), 6);
-        for (k, (fa, fb)) in a.frequencies_hz.iter().zip(&b.frequencies_hz).enumerate() {
-            let rel = (fa - fb).abs() / fa;
-            println!(
-                "{support}, {kind} mode {}: {fa:.6} vs {fb:.6} Hz ({rel:.1e})",
-                k + 1
-            );
-            assert!(rel < 1e-6, "{support}, {kind} mode {}: {rel:.2e}", k + 1);
-        }
+        frequencies_match_direct(&model, support, kind);
     }
+}
+
+/// The first six frequencies of `model` under `support` with the `kind` solver
+/// against the direct solver's, to 10⁻⁶ relative; the `kind` solution.
+fn frequencies_match_direct(
+    model: &SolidModel,
+    support: SolidSupport,
+    kind: SolverKind,
+) -> ModalSolution {
+    let c = Constraint::for_support(model.mesh, support).unwrap();
+    let kc = model.constrained_stiffness(&c).unwrap();
+    let direct = StiffnessSolver::new(model, &kc, &c, SolverKind::Direct).unwrap();
+    let other = StiffnessSolver::new(model, &kc, &c, kind).unwrap();
+    let a = model.modes(&c, &kc, &direct, 6).unwrap();
+    let b = model.modes(&c, &kc, &other, 6).unwrap();
+    assert_eq!(b.frequencies_hz.len(), 6);
+    for (k, (fa, fb)) in a.frequencies_hz.iter().zip(&b.frequencies_hz).enumerate() {
+        let rel = (fa - fb).abs() / fa;
+        println!(
+            "{support}, {kind} mode {}: {fa:.6} vs {fb:.6} Hz ({rel:.1e})",
+            k + 1
+        );
+        assert!(rel < 1e-6, "{support}, {kind} mode {}: {rel:.2e}", k + 1);
+    }
+    b
 }
 
 /// A clamped–free rod with `mixed`: LOBPCG's residual stalls at its rounding floor
@@ -97,21 +109,8 @@ fn iterative_frequencies_match_direct() {
 fn mixed_frequencies_of_a_cantilever_rod_match_direct() {
     let (_, mesh, mat) = setup("coarse");
     let model = SolidModel::assemble(&mesh, mat).unwrap();
-    let c = Constraint::for_support(&mesh, SolidSupport::ClampedFree).unwrap();
-    let kc = model.constrained_stiffness(&c).unwrap();
-    let direct = StiffnessSolver::new(&model, &kc, &c, SolverKind::Direct).unwrap();
-    let mixed = StiffnessSolver::new(&model, &kc, &c, SolverKind::Mixed).unwrap();
-    let a = model.modes(&c, &kc, &direct, 6).unwrap();
-    let b = model.modes(&c, &kc, &mixed, 6).unwrap();
+    let b = frequencies_match_direct(&model, SolidSupport::ClampedFree, SolverKind::Mixed);
     println!("LOBPCG iterations {:?}", b.lobpcg_iterations);
-    for (k, (fa, fb)) in a.frequencies_hz.iter().zip(&b.frequencies_hz).enumerate() {
-        let rel = (fa - fb).abs() / fa;
-        println!(
-            "clamped-free mode {}: {fa:.6} vs {fb:.6} Hz ({rel:.1e})",
-            k + 1
-        );
-        assert!(rel < 1e-6, "mode {}: {rel:.2e}", k + 1);
-    }
 }
 
 /// The AMG of the clamped stiffness carries the rigid-body modes: on every DOF
