@@ -4,8 +4,14 @@
 //!
 //! The estimates use constants measured (peak resident memory, VmHWM) on the
 //! paper rod's presets with this code; they are approximations, not bounds:
-//! * fluid mesh + mesh motion (node-graph operator, two multigrid hierarchies):
-//!   171 MB at 30 k cells and 823 MB at 239 k cells → ≈ 3.1 kB per cell;
+//! * mesh motion in a coupled run, beyond the flow solve (whose measured peak
+//!   includes the fluid mesh) and the solid: the node-graph diffusion operator, its
+//!   multigrid hierarchy, the interface map and the moved mesh. It is what the
+//!   coupled run's peak exceeds the flow's and the solid's by: medium
+//!   2.81 − 0.74 − 1.71 GB = 0.36 GB at 242 k cells, fine 16.6 − 5.93 − 7.80 GB
+//!   = 2.9 GB at 1.94 M cells → 1.5 kB per cell (it was 3.1 kB per cell with the
+//!   fluid mesh counted a second time, which refused the fine paper run on a
+//!   24 GiB machine: estimated 24.2 GB, measured 16.6 GB);
 //! * solid (`aerorod solid`: assembly, nested-dissection Cholesky, Lanczos):
 //!   1.72 GB at 132 k DOFs and 8.05 GB at 436 k DOFs → 1.72 GB · (n / 132 k)^1.30
 //!   (the factor fills super-linearly);
@@ -16,8 +22,7 @@
 //! * solid with `[solid] solver = "iterative"` (CSR stiffness, elasticity AMG,
 //!   LOBPCG block): O(nnz) = O(n), [`SOLID_ITERATIVE_BYTES_PER_DOF`] per DOF.
 //!
-//! The flow solver's share per cell is not calibrated here yet: [`estimate_run`]
-//! takes it as an argument.
+//! The flow solver's share per cell is in src/problem/memory.rs.
 
 use std::path::Path;
 
@@ -55,8 +60,8 @@ pub fn available_memory_bytes() -> Option<u64> {
     proc_kb(Path::new("/proc/meminfo"), "MemAvailable")
 }
 
-/// Fluid mesh + mesh motion, bytes per cell (see the module doc).
-pub const MOTION_BYTES_PER_CELL: f64 = 3.1e3;
+/// Mesh motion in a coupled run, bytes per fluid cell (see the module doc).
+pub const MOTION_BYTES_PER_CELL: f64 = 1.5e3;
 /// Solid peak at the reference size, bytes, and the growth exponent.
 const SOLID_REFERENCE: (f64, f64, f64) = (132_435.0, 1.72e9, 1.30);
 
@@ -110,16 +115,6 @@ pub fn estimate_motion_bytes(cells: usize) -> f64 {
     MOTION_BYTES_PER_CELL * cells as f64
 }
 
-/// The estimate of a coupled run: `flow_bytes_per_cell` for the flow solver state
-/// and work arrays, plus the calibrated mesh-motion and solid shares.
-pub fn estimate_run(cells: usize, solid_dofs: usize, flow_bytes_per_cell: f64) -> MemoryEstimate {
-    MemoryEstimate {
-        flow: flow_bytes_per_cell * cells as f64,
-        mesh_motion: estimate_motion_bytes(cells),
-        solid: estimate_solid_bytes(solid_dofs),
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -137,9 +132,14 @@ mod tests {
     fn estimates_reproduce_their_calibration_points() {
         assert!((estimate_solid_bytes(132_435) / 1.72e9 - 1.0).abs() < 1e-12);
         assert!((estimate_solid_bytes(435_963) / 8.05e9 - 1.0).abs() < 0.02);
-        assert!((estimate_motion_bytes(239_000) / 823e6 - 1.0).abs() < 0.15);
-        let e = estimate_run(1000, 132_435, 1e3);
-        assert!((e.total() - (1e6 + 3.1e6 + 1.72e9)).abs() < 1.0);
+        assert!((estimate_motion_bytes(241_920) / 0.36e9 - 1.0).abs() < 0.05);
+        assert!((estimate_motion_bytes(1_935_360) / 2.9e9 - 1.0).abs() < 0.05);
+        let e = MemoryEstimate {
+            flow: 1e6,
+            mesh_motion: estimate_motion_bytes(1000),
+            solid: estimate_solid_bytes(132_435),
+        };
+        assert!((e.total() - (1e6 + 1.5e6 + 1.72e9)).abs() < 1.0);
         assert!(e.fits_in(2_000_000_000) && !e.fits_in(1_800_000_000));
     }
 

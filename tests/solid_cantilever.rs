@@ -100,6 +100,9 @@ fn slender_cantilever_is_solved_to_its_rounding() {
     // 2 × 2 quadratic elements across represent the linear bending strain exactly;
     // the clamp's held Poisson contraction stiffens by O(h/L)².
     assert!(err.abs() < 0.01, "tip deflection error {err}");
+    // Yet the solve is backward stable: O(ε) relative to |K| |u|.
+    println!("backward error {:.2e}", sol.backward_error);
+    assert!(sol.backward_error < 1e-13, "{:.2e}", sol.backward_error);
     // The reactions are K u − f at the clamp: the same rounding, ≈ 10⁻⁶ of P.
     assert!(
         (sol.reaction_force.z + 1.0).abs() < 1e-5,

@@ -101,6 +101,7 @@ pub fn run(args: &CaseArgs) -> Result<()> {
             "angular_rad_s2": v(acc.map_or(Vec3::zeros(), |a| a.angular)),
         },
         "strain_energy_j": sol.strain_energy,
+        "static_backward_error": sol.backward_error,
         "max_von_mises_pa": vm_max,
         "max_von_mises_position_m": stress.max_von_mises_position_m,
         "yield_strength_pa": stress.yield_strength_pa,

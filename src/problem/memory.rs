@@ -13,13 +13,14 @@ use crate::resources::{
 };
 use crate::solid::SolverKind;
 
-/// Flow solver state and work arrays per cell, bytes: Newton keeps the assembled
-/// first-order block Jacobian with its ILU factor in single precision and 31 Krylov
-/// vectors (peak 4.3 kB per cell measured on the coarse rod, 4.0 kB on the medium);
-/// the other schemes keep a few state arrays (≈ 2 kB per cell).
+/// Flow solver state, work arrays and the fluid mesh per cell, bytes: Newton keeps
+/// the assembled first-order block Jacobian with its ILU factor and 31 Krylov
+/// vectors in single precision (peak of `aerorod flow` 0.74 GB on the medium rod
+/// and 5.93 GB on the fine, 3.1 kB per cell; 3.6 kB on the coarse); the other
+/// schemes keep a few state arrays (≈ 2 kB per cell).
 fn flow_bytes_per_cell(scheme: TimeScheme) -> f64 {
     match scheme {
-        TimeScheme::Newton => 4.5e3,
+        TimeScheme::Newton => 3.1e3,
         _ => 2e3,
     }
 }
@@ -126,6 +127,38 @@ mod tests {
             let e = solid_dofs(&r) as f64;
             assert!((e / dofs - 1.0).abs() < 0.1, "{name}: {e} vs {dofs}");
         }
+    }
+
+    /// The paper case's coupled runs against their measured peaks (docs/scaling.md):
+    /// medium fluid + medium solid 2.81 GB, fine + fine 16.6 GB (direct solid,
+    /// Newton); the fine run fits a 24 GiB machine with the 10 % margin.
+    #[test]
+    fn coupled_estimates_match_the_measured_peaks() {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/profiled-rod");
+        let run = Parts {
+            flow: true,
+            solid: true,
+            motion: true,
+        };
+        for (fluid, solid, measured) in [
+            (MeshPreset::Medium, "medium", 2.81e9),
+            (MeshPreset::Fine, "fine", 16.6e9),
+        ] {
+            let mut case = Case::load(&dir).unwrap();
+            case.spec.mesh.preset = fluid;
+            case.spec.solid.mesh = solid.to_string();
+            let e = estimate(&case, run).total();
+            println!(
+                "{solid}: estimate {:.2} GB, measured {:.2} GB",
+                e / 1e9,
+                measured / 1e9
+            );
+            assert!((e / measured - 1.0).abs() < 0.1, "{solid}: {e:.3e}");
+        }
+        let mut fine = Case::load(&dir).unwrap();
+        fine.spec.mesh.preset = MeshPreset::Fine;
+        fine.spec.solid.mesh = "fine".into();
+        assert!(estimate(&fine, run).fits_in(22_000_000_000));
     }
 
     #[test]

@@ -298,6 +298,9 @@ pub struct StaticSolution {
     pub inertial_resultant: Option<[f64; 6]>,
     /// ½ uᵀ K u, J.
     pub strain_energy: f64,
+    /// Normwise backward error of the constrained solve,
+    /// ‖K_c u − b‖ / (‖ |K_c| |u| ‖ + ‖b‖) (at most 10⁻⁸ is accepted).
+    pub backward_error: f64,
 }
 
 impl SolidModel<'_> {
@@ -490,6 +493,7 @@ impl SolidModel<'_> {
             rigid_acceleration: accel,
             inertial_resultant: inertial,
             strain_energy,
+            backward_error: eta,
         })
     }
 }
