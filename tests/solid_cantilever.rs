@@ -3,7 +3,7 @@
 //! κ = 10(1+ν)/(12+11ν) for a rectangle; Euler–Bernoulli first frequency
 //! 1.8751² √(EI/ρA) / (2π L²) (docs/references.md, "Beams").
 
-use aerorod::mesh::box_solid_mesh;
+use aerorod::mesh::{box_solid_mesh, SolidMesh};
 use aerorod::solid::{
     loads, results, Constraint, Isotropic, SolidModel, SolidSupport, StaticSolution,
 };
@@ -11,30 +11,35 @@ use aerorod::Vec3;
 
 const L: f64 = 0.1;
 const H: f64 = 0.004;
-/// The slender prism's section (L/h = 100).
+/// The slender prism's section (L/h = 200).
 const H_SLENDER: f64 = 0.0005;
 
 fn steel() -> Isotropic {
     Isotropic::new(200e9, 0.3, 7850.0).unwrap()
 }
 
-/// Tip deflection of the cantilever prism L × h × h (mesh `cells`) under a tip load
-/// P, by FEM and by Timoshenko's formula, and the solution.
-fn tip_deflection(h: f64, cells: [usize; 3], p: f64) -> (f64, f64, StaticSolution) {
-    let mesh = box_solid_mesh(Vec3::new(L, h, h), cells).unwrap();
-    let mat = steel();
-    let model = SolidModel::assemble(&mesh, mat).unwrap();
-    let c = Constraint::for_support(&mesh, SolidSupport::ClampedFree).unwrap();
+/// The cantilever prism L × h × h on a box mesh of `cells`, clamped at x = 0.
+fn prism(h: f64, cells: [usize; 3]) -> SolidMesh {
+    box_solid_mesh(Vec3::new(L, h, h), cells).unwrap()
+}
+
+/// Tip deflection of the cantilever prism `model` (section h × h, centre line in
+/// `bins` stations) under a tip load P, by FEM and by Timoshenko's formula, and the
+/// solution.
+fn tip_deflection(model: &SolidModel, h: f64, bins: usize, p: f64) -> (f64, f64, StaticSolution) {
+    let mesh = model.mesh;
+    let c = Constraint::for_support(mesh, SolidSupport::ClampedFree).unwrap();
 
     // Tip load P in z as a uniform shear traction on the end face x = L.
     let mut f = vec![0.0; model.dofs()];
     let tip = &mesh.face_sets["large_end"];
-    loads::add_traction(&mesh, tip, &mut f, |_, _| Vec3::new(0.0, 0.0, p / (h * h)));
+    loads::add_traction(mesh, tip, &mut f, |_, _| Vec3::new(0.0, 0.0, p / (h * h)));
     assert!((loads::resultant(&f).z - p).abs() < 1e-12 * p);
     let sol = model.solve(&c, &f).unwrap();
-    let line = results::centreline(&mesh, &sol.u, cells[0] / 2);
+    let line = results::centreline(mesh, &sol.u, bins);
     let w_tip = line.last().unwrap().w.z;
 
+    let mat = model.material;
     let (e, nu) = (mat.youngs_modulus, mat.poisson_ratio);
     let i = h.powi(4) / 12.0;
     let kappa = 10.0 * (1.0 + nu) / (12.0 + 11.0 * nu);
@@ -45,7 +50,10 @@ fn tip_deflection(h: f64, cells: [usize; 3], p: f64) -> (f64, f64, StaticSolutio
 #[test]
 fn cantilever_tip_deflection_and_first_frequency() {
     let p = 10.0;
-    let (w_tip, w_timo, sol) = tip_deflection(H, [50, 4, 4], p);
+    let mesh = prism(H, [50, 4, 4]);
+    let mat = steel();
+    let model = SolidModel::assemble(&mesh, mat).unwrap();
+    let (w_tip, w_timo, sol) = tip_deflection(&model, H, 25, p);
     let err = (w_tip - w_timo) / w_timo;
     println!("tip: FEM {w_tip:.6e} m, Timoshenko {w_timo:.6e} m, error {err:+.3e}");
     // Acceptance: 1 %. The 3-D clamp (Poisson contraction held) stiffens by O(h/L)².
@@ -58,9 +66,6 @@ fn cantilever_tip_deflection_and_first_frequency() {
         sol.reaction_force
     );
 
-    let mesh = box_solid_mesh(Vec3::new(L, H, H), [50, 4, 4]).unwrap();
-    let mat = steel();
-    let model = SolidModel::assemble(&mesh, mat).unwrap();
     let c = Constraint::for_support(&mesh, SolidSupport::ClampedFree).unwrap();
     let (e, i, a) = (mat.youngs_modulus, H.powi(4) / 12.0, H * H);
     let kc = model.constrained_stiffness(&c).unwrap();
@@ -94,7 +99,9 @@ fn cantilever_tip_deflection_and_first_frequency() {
 /// Timoshenko's.
 #[test]
 fn slender_cantilever_is_solved_to_its_rounding() {
-    let (w_tip, w_timo, sol) = tip_deflection(H_SLENDER, [50, 2, 2], 1.0);
+    let mesh = prism(H_SLENDER, [50, 2, 2]);
+    let model = SolidModel::assemble(&mesh, steel()).unwrap();
+    let (w_tip, w_timo, sol) = tip_deflection(&model, H_SLENDER, 25, 1.0);
     let err = (w_tip - w_timo) / w_timo;
     println!("slender tip: FEM {w_tip:.6e} m, Timoshenko {w_timo:.6e} m, error {err:+.3e}");
     // 2 × 2 quadratic elements across represent the linear bending strain exactly;

@@ -140,14 +140,17 @@ mod tests {
             solid: true,
             motion: true,
         };
+        let estimate_of = |fluid: MeshPreset, solid: &str| {
+            let mut case = Case::load(&dir).unwrap();
+            case.spec.mesh.preset = fluid;
+            case.spec.solid.mesh = solid.to_string();
+            estimate(&case, run)
+        };
         for (fluid, solid, measured) in [
             (MeshPreset::Medium, "medium", 2.81e9),
             (MeshPreset::Fine, "fine", 16.6e9),
         ] {
-            let mut case = Case::load(&dir).unwrap();
-            case.spec.mesh.preset = fluid;
-            case.spec.solid.mesh = solid.to_string();
-            let e = estimate(&case, run).total();
+            let e = estimate_of(fluid, solid).total();
             println!(
                 "{solid}: estimate {:.2} GB, measured {:.2} GB",
                 e / 1e9,
@@ -155,10 +158,7 @@ mod tests {
             );
             assert!((e / measured - 1.0).abs() < 0.1, "{solid}: {e:.3e}");
         }
-        let mut fine = Case::load(&dir).unwrap();
-        fine.spec.mesh.preset = MeshPreset::Fine;
-        fine.spec.solid.mesh = "fine".into();
-        assert!(estimate(&fine, run).fits_in(22_000_000_000));
+        assert!(estimate_of(MeshPreset::Fine, "fine").fits_in(22_000_000_000));
     }
 
     #[test]
