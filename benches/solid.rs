@@ -2,7 +2,8 @@
 //! load of 890 N: set-up (assembly, nested-dissection ordering + symbolic, numeric
 //! Cholesky), the static solve, and six modes by block shift-invert Lanczos on the
 //! same factor; and the `mixed` solver's set-up (the single-precision factor of
-//! the scaled stiffness) and static solve (CG on it). Preset from `AEROROD_BENCH_SOLID_PRESET` (default `fine`, 12, 3, 60:
+//! the scaled stiffness) and static solve (CG on it); and the 9-column product
+//! K X of the modal iteration (LOBPCG with 6 modes + 3 guard vectors). Preset from `AEROROD_BENCH_SOLID_PRESET` (default `fine`, 12, 3, 60:
 //! ≈ 0.44 M DOFs, whose numeric factorization alone takes 2–4 min on the shared
 //! machine, so criterion's 10 samples of it run for most of an hour: filter with
 //! `-- static_solve six_modes`, or use `medium`).
@@ -29,6 +30,13 @@ fn bench(c: &mut Criterion) {
         b.iter(|| SolidModel::assemble(&mesh, mat).expect("assembly").k.len())
     });
     let model = SolidModel::assemble(&mesh, mat).expect("assembly");
+    let x: Vec<f64> = (0..9 * mesh.dofs())
+        .map(|i| (i as f64 * 0.618).sin())
+        .collect();
+    let mut y = vec![0.0; x.len()];
+    g.bench_function("block_product_9_columns", |b| {
+        b.iter(|| model.matvec_block(&model.k, &x, &mut y))
+    });
     let kc = model.constrained_stiffness(&support).expect("constraint");
     g.bench_function("assemble+ordering+symbolic", |b| {
         b.iter(|| {
