@@ -48,9 +48,10 @@ fn preset_and_explicit_keys_combine() {
     let (_d, case) = case_with(
         "preset = \"coarse\"\nradial_cells = 30\nfirst_layer_height = 5e-5\nfarfield_radius = 15.0\ndomain = \"full\"",
     );
-    let spec = case.unwrap().spec.mesh;
+    let case = case.unwrap();
+    let spec = &case.spec.mesh;
     assert_eq!(spec.preset, MeshPreset::Coarse);
-    let p = spec.fluid_params();
+    let p = spec.fluid_params(&case.spec.rod.frustum());
     let coarse = MeshPreset::Coarse.params();
     assert_eq!(p.radial_cells, 30);
     assert_eq!(p.first_layer_height, 5e-5);
@@ -62,6 +63,33 @@ fn preset_and_explicit_keys_combine() {
     assert_eq!(m.circumferential_cells, 2 * coarse.circumferential_cells);
     assert_eq!(f.axial_cells, 4 * coarse.axial_cells);
     assert_eq!(m.first_layer_height, 0.5 * coarse.first_layer_height);
+}
+
+/// The preset's wall spacings are the paper rod's (mean diameter 4 mm) and scale
+/// with the rod: a 0.1 mm wire gets a 2 µm first layer and loads. With the paper
+/// rod's fixed 80 µm it was refused (`mesh.first_layer_height` too large for the
+/// end-face blocks), even for `aerorod solid`, which builds no fluid mesh.
+#[test]
+fn preset_wall_spacings_scale_with_the_rod_diameter() {
+    let dir = tempfile::tempdir().unwrap();
+    let paper = std::fs::read_to_string(root("cases/profiled-rod/case.toml")).unwrap();
+    let wire = paper
+        .replace("diameter_small = 0.003", "diameter_small = 0.0001")
+        .replace("diameter_large = 0.005", "diameter_large = 0.0001");
+    assert_ne!(wire, paper, "the paper case's diameters were found");
+    std::fs::write(dir.path().join("case.toml"), wire).unwrap();
+    let case = Case::load(dir.path()).unwrap();
+    let p = case.fluid_params();
+    let coarse = MeshPreset::Coarse.params();
+    let scale = 0.1 / 4.0;
+    assert!((p.first_layer_height / (scale * coarse.first_layer_height) - 1.0).abs() < 1e-12);
+    assert!((p.end_spacing / (scale * coarse.end_spacing) - 1.0).abs() < 1e-12);
+    // The paper rod keeps the preset's spacings to the bit.
+    let paper = Case::load(&root("cases/profiled-rod"))
+        .unwrap()
+        .fluid_params();
+    assert_eq!(paper.first_layer_height, coarse.first_layer_height);
+    assert_eq!(paper.end_spacing, coarse.end_spacing);
 }
 
 #[test]

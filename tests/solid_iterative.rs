@@ -14,7 +14,8 @@ use aerorod::mesh::{rod_solid_mesh, RodSolidResolution};
 use aerorod::solid::modal::ModalSolution;
 use aerorod::solid::supports::rigid_modes;
 use aerorod::solid::{
-    Constraint, IterativeSolver, KcSolver, SolidModel, SolidSupport, SolverKind, StiffnessSolver,
+    Constraint, IterativeSolver, KcSolver, MixedSolver, SolidModel, SolidSupport, SolverKind,
+    StiffnessSolver,
 };
 use aerorod::Vec3;
 use common::rod::{crossflow, setup, total_load};
@@ -111,6 +112,31 @@ fn mixed_frequencies_of_a_cantilever_rod_match_direct() {
     let model = SolidModel::assemble(&mesh, mat).unwrap();
     let b = frequencies_match_direct(&model, SolidSupport::ClampedFree, SolverKind::Mixed);
     println!("LOBPCG iterations {:?}", b.lobpcg_iterations);
+}
+
+/// A 0.1 mm × 98 mm steel wire clamped at one end: the single-precision factor of
+/// its scaled stiffness meets a non-positive pivot (rounding), while the double-
+/// precision one exists. `mixed` must say so and name `direct`, not blame the
+/// supports (its message did before); `direct` solves it.
+#[test]
+fn mixed_breakdown_on_a_wire_names_the_direct_solver() {
+    let (case, _, mat) = setup("coarse");
+    let mut rod = case.spec.rod.frustum();
+    (rod.diameter_small, rod.diameter_large) = (1e-4, 1e-4);
+    let mesh = rod_solid_mesh(&rod, RodSolidResolution::preset("coarse").unwrap()).unwrap();
+    let model = SolidModel::assemble(&mesh, mat).unwrap();
+    let support = Constraint::for_support(&mesh, SolidSupport::ClampedFree).unwrap();
+    let kc = model.constrained_stiffness(&support).unwrap();
+    let message = match MixedSolver::new(&model, &kc) {
+        Ok(_) => panic!("the single-precision factor of the wire no longer breaks down"),
+        Err(e) => e.to_string(),
+    };
+    assert!(
+        message.contains("single precision") && message.contains("direct"),
+        "{message}"
+    );
+    model.prepare_symbolic().unwrap();
+    assert!(model.factor(&kc).is_ok(), "direct factorises the wire");
 }
 
 /// The AMG of the clamped stiffness carries the rigid-body modes: on every DOF

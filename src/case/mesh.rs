@@ -224,9 +224,17 @@ pub struct MeshSpec {
 }
 
 impl MeshSpec {
-    /// The built-in mesher's parameters: the preset overridden by explicit keys.
-    pub fn fluid_params(&self) -> RodFluidParams {
-        let p = self.preset.params();
+    /// The built-in mesher's parameters for `rod`: the preset overridden by explicit
+    /// keys. The preset's wall spacings (`first_layer_height`, `end_spacing`) are
+    /// those of the paper rod and scale with the rod's mean diameter, as the far
+    /// field and the extents do, so that every rod gets the paper rod's mesh in
+    /// diameters (its fixed 80 µm first layer did not fit a 0.1 mm wire at all).
+    pub fn fluid_params(&self, rod: &Frustum) -> RodFluidParams {
+        let mean = |r: &Frustum| 0.5 * (r.diameter_small + r.diameter_large);
+        let scale = mean(rod) / mean(&Frustum::PAPER);
+        let mut p = self.preset.params();
+        p.first_layer_height *= scale;
+        p.end_spacing *= scale;
         RodFluidParams {
             circumferential_cells: self
                 .circumferential_cells
@@ -257,7 +265,7 @@ impl MeshSpec {
 
 /// Checks the `[mesh]` keys against each other and the rod; the error names the key.
 pub(super) fn validate_mesh(m: &MeshSpec, rod: &Frustum) -> Result<(), (String, String)> {
-    m.fluid_params()
+    m.fluid_params(rod)
         .check(rod)
         .map_err(|e| (format!("mesh.{}", e.key), e.message))?;
     for (key, path) in [("mesh.fluid", &m.fluid), ("mesh.solid", &m.solid)] {

@@ -49,11 +49,11 @@ impl Case {
     /// y⁺ = 1 for a viscous `[flow] model` and to none (the preset's spacing) for Euler.
     pub fn fluid_params(&self) -> RodFluidParams {
         let spec = &self.spec.mesh;
-        let mut p = spec.fluid_params();
+        let rod = self.spec.rod.frustum();
+        let mut p = spec.fluid_params(&rod);
         let viscous = self.spec.flow.model != crate::flow::FlowModel::Euler;
         let target = spec.target_y_plus.or(viscous.then_some(1.0));
         if let (Some(y), None) = (target, spec.first_layer_height) {
-            let rod = self.spec.rod.frustum();
             let d = 0.5 * (rod.diameter_small + rod.diameter_large);
             p.first_layer_height = super::first_layer_for_y_plus(y, &self.spec.freestream, d);
         }

@@ -335,7 +335,20 @@ impl<'m> SolidModel<'m> {
                 (cp[j]..cp[j + 1]).map(move |p| (scale[ri[p]] * values[p] * scale[j]) as f32)
             })
             .collect();
-        let l = numeric_llt(&symbolic, self.pattern.symbolic.as_ref(), &scaled)?;
+        // The double-precision factor of the same matrix exists (the diagonal is
+        // positive, and `direct` is what to try): a non-positive pivot here is the
+        // rounding of single precision, first met on a 0.1 mm × 98 mm clamped–free
+        // wire, which `direct` solves.
+        let l = numeric_llt(&symbolic, self.pattern.symbolic.as_ref(), &scaled).map_err(|e| {
+            let SolidError::NotPositiveDefinite(pivot) = e else {
+                return e;
+            };
+            SolidError::Sparse(format!(
+                "the single-precision factorisation of the stiffness broke down ({pivot}): \
+                 the stiffness is too ill-conditioned for single precision (a very slender \
+                 rod?); use `[solid] solver = \"direct\"`"
+            ))
+        })?;
         Ok(SingleFactor {
             factor: SparseLlt { symbolic, l },
             scale,
