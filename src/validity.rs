@@ -128,7 +128,7 @@ fn deflection(a: &Structural, rod: &Frustum) -> Vec<Warning> {
             Some(DEFLECTION_LENGTH_MAX),
         ));
     }
-    let d_mean = 0.5 * (rod.diameter_small + rod.diameter_large);
+    let d_mean = rod.mean_diameter();
     let by_diameter = w / d_mean;
     if a.both_ends_clamped && by_diameter > DEFLECTION_DIAMETER_MAX {
         out.push(Warning::new(

@@ -230,8 +230,7 @@ impl MeshSpec {
     /// field and the extents do, so that every rod gets the paper rod's mesh in
     /// diameters (its fixed 80 µm first layer did not fit a 0.1 mm wire at all).
     pub fn fluid_params(&self, rod: &Frustum) -> RodFluidParams {
-        let mean = |r: &Frustum| 0.5 * (r.diameter_small + r.diameter_large);
-        let scale = mean(rod) / mean(&Frustum::PAPER);
+        let scale = rod.mean_diameter() / Frustum::PAPER.mean_diameter();
         let mut p = self.preset.params();
         p.first_layer_height *= scale;
         p.end_spacing *= scale;

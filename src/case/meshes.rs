@@ -54,8 +54,8 @@ impl Case {
         let viscous = self.spec.flow.model != crate::flow::FlowModel::Euler;
         let target = spec.target_y_plus.or(viscous.then_some(1.0));
         if let (Some(y), None) = (target, spec.first_layer_height) {
-            let d = 0.5 * (rod.diameter_small + rod.diameter_large);
-            p.first_layer_height = super::first_layer_for_y_plus(y, &self.spec.freestream, d);
+            p.first_layer_height =
+                super::first_layer_for_y_plus(y, &self.spec.freestream, rod.mean_diameter());
         }
         p
     }

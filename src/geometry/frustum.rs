@@ -32,6 +32,12 @@ impl Frustum {
         self.diameter_small + (self.diameter_large - self.diameter_small) * xi
     }
 
+    /// The mean diameter (D0 + D1)/2, m: the length the far field, the extents and
+    /// the preset wall spacings of the built-in fluid mesh scale with.
+    pub fn mean_diameter(&self) -> f64 {
+        0.5 * (self.diameter_small + self.diameter_large)
+    }
+
     /// r(x) = D(x)/2, m.
     pub fn radius(&self, x: f64) -> f64 {
         0.5 * self.diameter(x)
@@ -82,7 +88,7 @@ impl Frustum {
 
     /// Planform (reference) area S = L (D0 + D1)/2, m².
     pub fn planform_area(&self) -> f64 {
-        0.5 * self.length * (self.diameter_small + self.diameter_large)
+        self.length * self.mean_diameter()
     }
 
     /// Lateral (conical) surface area π (r + R) √((R − r)² + L²), m².

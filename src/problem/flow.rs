@@ -190,7 +190,7 @@ impl FlowProblem {
 /// where the beam's segments are finer.
 pub fn flow_settings(spec: &CaseSpec, patches: &PatchTable) -> FlowSettings {
     let rod = spec.rod.frustum();
-    let mean_d = 0.5 * (rod.diameter_small + rod.diameter_large);
+    let mean_d = rod.mean_diameter();
     FlowSettings {
         freestream: spec.freestream.state(),
         numerics: spec.flow.numerics(mean_d),

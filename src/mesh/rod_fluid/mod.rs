@@ -91,7 +91,7 @@ struct Extents {
 
 impl RodFluidParams {
     fn extents(&self, rod: &Frustum) -> Extents {
-        let d = 0.5 * (rod.diameter_small + rod.diameter_large);
+        let d = rod.mean_diameter();
         Extents {
             farfield: self.farfield_radius * d,
             upstream: self.upstream_extent * d,
