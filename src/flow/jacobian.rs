@@ -217,9 +217,8 @@ impl FaceFlux<'_> {
         1e-7 * (u[k].abs() + 1e-2 * self.scale[k])
     }
 
-    /// The columns ∂G/∂U_k of G(U) at `u` by one-sided differences.
-    fn columns(&self, u: &Cons, g: impl Fn(&Cons) -> Cons) -> Block {
-        let g0 = Vec5::from(g(u));
+    /// The columns ∂G/∂U_k of G(U) at `u` by one-sided differences from G(u) = `g0`.
+    fn columns(&self, u: &Cons, g0: Vec5, g: impl Fn(&Cons) -> Cons) -> Block {
         let mut m = Block::zeros();
         for k in 0..5 {
             let h = self.step(u, k);
@@ -230,15 +229,15 @@ impl FaceFlux<'_> {
         m
     }
 
-    /// [∂F̂/∂U_L, ∂F̂/∂U_R] of an internal face.
+    /// [∂F̂/∂U_L, ∂F̂/∂U_R] of an internal face (each side's primitive state and the
+    /// unperturbed flux computed once).
     fn internal(&self, ul: &Cons, ur: &Cons, n: &crate::Vec3, omega: f64) -> [Block; 2] {
-        let f = |a: &Cons, b: &Cons| {
-            let (l, r) = (self.gas.to_prim(a), self.gas.to_prim(b));
-            self.flux.flux(self.gas, &l, &r, n, self.mach_inf, omega)
-        };
+        let (l, r) = (self.gas.to_prim(ul), self.gas.to_prim(ur));
+        let f = |a: &Prim, b: &Prim| self.flux.flux(self.gas, a, b, n, self.mach_inf, omega);
+        let f0 = Vec5::from(f(&l, &r));
         [
-            self.columns(ul, |x| f(x, ur)),
-            self.columns(ur, |x| f(ul, x)),
+            self.columns(ul, f0, |x| f(&self.gas.to_prim(x), &r)),
+            self.columns(ur, f0, |x| f(&l, &self.gas.to_prim(x))),
         ]
     }
 
@@ -250,10 +249,11 @@ impl FaceFlux<'_> {
         bc: &super::bc::BoundaryKind,
         omega: f64,
     ) -> Block {
-        self.columns(u, |x| {
+        let g = |x: &Cons| {
             let w = self.gas.to_prim(x);
             let g = bc.ghost(self.gas, &w, n, self.inf);
             self.flux.flux(self.gas, &w, &g, n, self.mach_inf, omega)
-        })
+        };
+        self.columns(u, Vec5::from(g(u)), g)
     }
 }
