@@ -249,11 +249,12 @@ impl FaceFlux<'_> {
         bc: &super::bc::BoundaryKind,
         omega: f64,
     ) -> Block {
-        let g = |x: &Cons| {
+        let flux_through = |x: &Cons| {
             let w = self.gas.to_prim(x);
-            let g = bc.ghost(self.gas, &w, n, self.inf);
-            self.flux.flux(self.gas, &w, &g, n, self.mach_inf, omega)
+            let ghost = bc.ghost(self.gas, &w, n, self.inf);
+            self.flux
+                .flux(self.gas, &w, &ghost, n, self.mach_inf, omega)
         };
-        self.columns(u, Vec5::from(g(u)), g)
+        self.columns(u, Vec5::from(flux_through(u)), flux_through)
     }
 }
