@@ -85,7 +85,18 @@ fn a_minimal_case_gets_the_documented_flow_defaults() {
     // Left out, the start-up keys take the model's defaults.
     let resolved = d.numerics(1.0);
     let start_up = |n: &Numerics| (n.cfl_growth, n.startup_iterations, n.limiter_freeze);
-    assert_eq!(start_up(&resolved), start_up(&n));
+    let euler = Numerics {
+        cfl_growth: Numerics::default_cfl_growth(n.flux, n.time_scheme),
+        ..n
+    };
+    assert_eq!(start_up(&resolved), start_up(&euler));
+    assert_eq!(resolved.cfl_growth, 2.0, "Newton with Rusanov: growth 2");
+    let slau2 = FlowSpec {
+        flux: FluxScheme::Slau2,
+        ..FlowSpec::default()
+    }
+    .numerics(1.0);
+    assert_eq!(slau2.cfl_growth, 1.1, "SLAU2 keeps 1.1");
     let viscous = FlowSpec {
         model: aerorod::flow::FlowModel::RansSa,
         ..FlowSpec::default()

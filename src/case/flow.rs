@@ -31,8 +31,9 @@ pub struct FlowSpec {
     pub time_scheme: TimeScheme,
     /// CFL cap of the implicit schemes.
     pub cfl: f64,
-    /// Initial CFL and its growth factor per iteration (≥ 1; default 1.1, 1.5 for
-    /// the viscous models).
+    /// Initial CFL and its growth factor per iteration (≥ 1; default 2 for Newton
+    /// with `rusanov` or `hllc`, 1.5 for the viscous models, 1.1 otherwise:
+    /// [`Numerics::default_cfl_growth`]).
     pub cfl_start: f64,
     pub cfl_growth: Option<f64>,
     /// CFL of the explicit RK4 scheme.
@@ -155,7 +156,11 @@ impl FlowSpec {
             limiter_length,
             time_scheme: self.time_scheme,
             cfl_start: self.cfl_start,
-            cfl_growth: self.cfl_growth.unwrap_or(base.cfl_growth),
+            cfl_growth: self.cfl_growth.unwrap_or(if self.model.is_viscous() {
+                base.cfl_growth
+            } else {
+                Numerics::default_cfl_growth(self.flux, self.time_scheme)
+            }),
             cfl_max: self.cfl,
             cfl_explicit: self.cfl_explicit,
             sgs_sweeps: self.sgs_sweeps,

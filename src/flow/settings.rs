@@ -64,8 +64,9 @@ pub enum TimeScheme {
     /// (matrix-free), preconditioned by the block ILU(0) of the assembled
     /// first-order Jacobian, with a switched-evolution-relaxation CFL up to
     /// `newton_cfl_max`, after an LU-SGS start-up. On the coarse paper rod (Rusanov,
-    /// second order) it reaches a residual drop of 1e-10 in 172 iterations (14 of
-    /// them Newton), and a warm coupled solve converges in 3 (docs/flow.md).
+    /// second order) it reaches a residual drop of 1e-10 in 38 iterations after a
+    /// grid-sequencing level (13 of them Newton), and a warm coupled solve
+    /// converges in 3 (docs/flow.md).
     #[default]
     #[serde(rename = "newton")]
     Newton,
@@ -154,6 +155,22 @@ impl Numerics {
         match flux {
             FluxScheme::AusmPlusUp => 1e4,
             _ => 1e6,
+        }
+    }
+
+    /// The CFL growth per iteration when the case gives none (`cfl_growth`: the
+    /// LU-SGS start-up's ramp and the factor of Newton's SER law): 2 for Newton
+    /// with Rusanov or HLLC, 1.1 otherwise. Coarse paper rod, second order, to
+    /// 1e-10, 1.1 → 2: Rusanov 53 → 38 iterations (177 → 154 Krylov steps, 4.3 →
+    /// 2.8 s, C_D the same to 10 digits), HLLC 115 → 92; but SLAU2 147 → 329 and
+    /// AUSM+-up stalled at 3.2e-5, so they keep 1.1. Medium rod (Rusanov, to 1e-8):
+    /// 58 → 47 iterations, 198 → 213 steps, the same wall time back to back
+    /// (docs/flow.md, *The CFL growth*). The case reader applies it; a `Numerics`
+    /// built in code keeps [`Default`]'s 1.1 unless it sets `cfl_growth`.
+    pub fn default_cfl_growth(flux: FluxScheme, scheme: TimeScheme) -> f64 {
+        match (scheme, flux) {
+            (TimeScheme::Newton, FluxScheme::Rusanov | FluxScheme::Hllc) => 2.0,
+            _ => 1.1,
         }
     }
 
