@@ -158,6 +158,10 @@ impl Numerics {
         }
     }
 
+    /// The CFL growth of [`Default`] and of the schemes and fluxes that gain
+    /// nothing from a faster one.
+    pub const CFL_GROWTH: f64 = 1.1;
+
     /// The CFL growth per iteration when the case gives none (`cfl_growth`: the
     /// LU-SGS start-up's ramp and the factor of Newton's SER law): 2 for Newton
     /// with Rusanov or HLLC, 1.1 otherwise. Coarse paper rod, second order, to
@@ -170,7 +174,7 @@ impl Numerics {
     pub fn default_cfl_growth(flux: FluxScheme, scheme: TimeScheme) -> f64 {
         match (scheme, flux) {
             (TimeScheme::Newton, FluxScheme::Rusanov | FluxScheme::Hllc) => 2.0,
-            _ => 1.1,
+            _ => Self::CFL_GROWTH,
         }
     }
 
@@ -207,7 +211,7 @@ impl Default for Numerics {
             limiter_length: 1.0,
             time_scheme: TimeScheme::default(),
             cfl_start: 1.0,
-            cfl_growth: 1.1,
+            cfl_growth: Self::CFL_GROWTH,
             cfl_max: 50.0,
             cfl_explicit: 1.0,
             sgs_sweeps: 1,
