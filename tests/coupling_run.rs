@@ -4,7 +4,8 @@
 //! iterations and resumed from its checkpoint repeats the uninterrupted run
 //! (same state ⇒ same arithmetic: agreement to 1e-8 asked, bit-identical expected);
 //! the interface map conserves force and moment (1e-10); every iteration that
-//! moves the mesh reports its mesh-motion CG iterations.
+//! moves the mesh reports its mesh-motion CG iterations; inexact flow solves reach
+//! the equilibrium of exact ones (within the coupling tolerances).
 
 mod common;
 
@@ -174,4 +175,44 @@ fn history_reports_the_mesh_motion_cg_iterations() {
         assert_eq!(it.len(), 3);
         assert!(it.iter().any(|&n| n > 0), "{it:?}");
     }
+}
+
+/// Inexact coupling (`flow_tolerance_ratio`, default 0.01) against every flow
+/// solved to its `residual_drop` (ratio 0, the reference): both stop on the same
+/// tolerances (displacement residual 1e-4, |ΔC_D| 1e-5), so their deflections agree
+/// to about that residual and their C_D to cd_tolerance; the inexact run's early
+/// flow solves stop before the full drop and its last one reaches it.
+#[test]
+fn inexact_flow_solves_reach_the_equilibrium_of_exact_ones() {
+    let solve = |coupling: &str| {
+        let dir = tempfile::tempdir().unwrap();
+        small_case(dir.path(), coupling);
+        run(dir.path(), &[])
+    };
+    let exact = solve("[coupling]\nflow_tolerance_ratio = 0.0\n");
+    let inexact = solve("[coupling]\n");
+    for s in [&exact, &inexact] {
+        assert_eq!(s["converged"], true);
+    }
+    let w = |s: &Value| s["structure"]["max_deflection_m"].as_f64().unwrap();
+    let cd = |s: &Value| s["coefficients"]["CD"].as_f64().unwrap();
+    assert!(
+        (w(&inexact) / w(&exact) - 1.0).abs() < 2e-4,
+        "w_max {} vs {}",
+        w(&inexact),
+        w(&exact)
+    );
+    assert!((cd(&inexact) - cd(&exact)).abs() < 1e-5);
+    let drops = |s: &Value| -> Vec<f64> {
+        s["coupling"]["history"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|h| h["flow_residual_drop"].as_f64().unwrap())
+            .collect()
+    };
+    let (d_exact, d_inexact) = (drops(&exact), drops(&inexact));
+    assert!(d_exact.iter().all(|&d| d <= 1e-6), "{d_exact:?}");
+    assert!(d_inexact[0] > 1e-6, "{d_inexact:?}");
+    assert!(*d_inexact.last().unwrap() <= 1e-6, "{d_inexact:?}");
 }

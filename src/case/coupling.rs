@@ -9,6 +9,9 @@
 //! initial_relaxation = 0.5     # ω of the first step (and of every step for "constant")
 //! diffusion_exponent = 1.5     # mesh motion: γ = 1/δ^α
 //! flow_iterations = 400        # pseudo-time iterations per coupled flow solve (warm starts)
+//! flow_tolerance_ratio = 0.01  # inexact coupling: a flow solve stops at this fraction of the
+//!                              #   last displacement residual (at most 1e-4, at least
+//!                              #   `[flow] residual_drop`); 0: every solve to `residual_drop`
 //! max_map_distance = 0.1       # fraction of the small-end radius a fluid wall point may lie
 //!                              #   off the solid surface before the run stops
 //! load_scale = 1.0             # factor on the aerodynamic loads passed to the structure
@@ -57,6 +60,12 @@ pub struct CouplingSpec {
     /// the first solve uses `[flow] max_iterations`.
     #[serde(default = "default_flow_iterations")]
     pub flow_iterations: usize,
+    /// Inexact coupling: the flow solve of an iteration stops at this fraction of
+    /// the previous iteration's displacement residual, clamped to
+    /// [`[flow] residual_drop`, 1e-4]; the run converges only on a solve to
+    /// `residual_drop` (0: every solve to `residual_drop`).
+    #[serde(default = "default_flow_tolerance_ratio")]
+    pub flow_tolerance_ratio: f64,
     #[serde(default = "default_max_map_distance")]
     pub max_map_distance: f64,
     /// Factor on the aerodynamic wall loads handed to the structure.
@@ -82,6 +91,9 @@ fn default_diffusion_exponent() -> f64 {
 fn default_flow_iterations() -> usize {
     400
 }
+fn default_flow_tolerance_ratio() -> f64 {
+    0.01
+}
 fn default_max_map_distance() -> f64 {
     0.1
 }
@@ -99,6 +111,7 @@ impl Default for CouplingSpec {
             initial_relaxation: default_initial_relaxation(),
             diffusion_exponent: default_diffusion_exponent(),
             flow_iterations: default_flow_iterations(),
+            flow_tolerance_ratio: default_flow_tolerance_ratio(),
             max_map_distance: default_max_map_distance(),
             load_scale: default_load_scale(),
         }
@@ -127,6 +140,12 @@ pub(super) fn validate_coupling(c: &CouplingSpec) -> Result<(), (String, String)
         return bad(
             "load_scale",
             format!("must be a non-negative number (got {})", c.load_scale),
+        );
+    }
+    if !(c.flow_tolerance_ratio.is_finite() && (0.0..1.0).contains(&c.flow_tolerance_ratio)) {
+        return bad(
+            "flow_tolerance_ratio",
+            format!("must lie in [0, 1) (got {})", c.flow_tolerance_ratio),
         );
     }
     if !(c.initial_relaxation > 0.0 && c.initial_relaxation <= 1.0) {

@@ -7,7 +7,9 @@
 //! a half model; spread over each face, see [`super::interface_map`]), solves the
 //! structure for u, interpolates d̃ = u at the fluid wall nodes, and relaxes
 //! d_{k+1} = d_k + ω_k (d̃ − d_k). It has converged when
-//! ‖d̃ − d_k‖ / ‖d̃‖ < tolerance and |C_D,k − C_D,k−1| < cd_tolerance.
+//! ‖d̃ − d_k‖ / ‖d̃‖ < tolerance and |C_D,k − C_D,k−1| < cd_tolerance on the loads
+//! of a flow solved to its `residual_drop`; before that the flow solves may stop
+//! earlier, as the displacement residual allows ([`flow_target`]).
 //! Everything needed to continue is in [`FsiState`], which the observer may
 //! checkpoint: a resumed run repeats exactly what an uninterrupted one does.
 //!
@@ -79,6 +81,8 @@ pub struct FsiConfig {
     pub cd_tolerance: f64,
     /// Pseudo-time iterations of each warm-started flow solve (k ≥ 1).
     pub flow_iterations: usize,
+    /// Inexact coupling ([`flow_target`]): 0 solves every flow to its `residual_drop`.
+    pub flow_tolerance_ratio: f64,
     /// Factor on the wall loads handed to the structure (0: zero-load run).
     pub load_scale: f64,
 }
@@ -300,6 +304,27 @@ fn resultant(points: &[Vec3], forces: &[Vec3], c: Vec3) -> (Vec3, Vec3) {
         })
 }
 
+/// The loosest residual drop an inexact flow solve stops at: the moved mesh leaves
+/// a warm start at ≈ 1.3e-4 (medium paper run), so a tighter solve before the
+/// displacement has settled is undone by the next mesh motion.
+pub const LOOSEST_FLOW_DROP: f64 = 1e-4;
+
+/// The residual drop the flow solve of a coupling iteration stops at (inexact
+/// block Gauss–Seidel): `ratio` × the previous iteration's displacement residual
+/// (1 before the first), at most [`LOOSEST_FLOW_DROP`], so that the flow's load
+/// error stays below what the coupling still changes and the solves tighten as
+/// the displacement converges. A target less than a decade above `residual_drop`
+/// (it would save at most one Newton iteration) is `residual_drop` itself, as is
+/// every target with `ratio` = 0.
+pub fn flow_target(residual_drop: f64, ratio: f64, previous_residual: Option<f64>) -> f64 {
+    let loose = (ratio * previous_residual.unwrap_or(1.0)).min(LOOSEST_FLOW_DROP);
+    if loose >= 10.0 * residual_drop {
+        loose
+    } else {
+        residual_drop
+    }
+}
+
 /// Runs coupling iterations from `state` until convergence or `max_iterations`.
 /// `mesh` is the reference (undeformed) mesh, also for a resumed state.
 #[allow(clippy::too_many_arguments)]
@@ -333,6 +358,18 @@ pub fn run(
         if state.flow.reference_residual.is_some() && !state.flow.carried {
             settings.numerics.max_iterations = config.flow_iterations;
         }
+        // Without loads nothing couples: the one flow solve is the answer.
+        let full_drop = settings.numerics.residual_drop;
+        let ratio = if config.load_scale == 0.0 {
+            0.0
+        } else {
+            config.flow_tolerance_ratio
+        };
+        settings.numerics.residual_drop = flow_target(
+            full_drop,
+            ratio,
+            state.history.last().map(|r| r.displacement_residual),
+        );
         let t_flow = Instant::now();
         let flow = flow::solve(mesh, state.flow.clone(), &settings, &mut |p| progress(k, p))
             .map_err(|source| FsiError::Flow {
@@ -394,8 +431,10 @@ pub fn run(
             None if dn == 0.0 => Some(0.0),
             None => None,
         };
-        let converged =
-            residual < config.tolerance && cd_change.is_some_and(|c| c < config.cd_tolerance);
+        // Converged only on loads of a flow solved to the case's residual drop.
+        let converged = residual < config.tolerance
+            && cd_change.is_some_and(|c| c < config.cd_tolerance)
+            && settings.numerics.residual_drop == full_drop;
         let next = if converged {
             current.clone()
         } else {
@@ -453,5 +492,26 @@ pub fn run(
                 structure: solution,
             });
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The schedule of the case defaults (residual_drop 1e-6, ratio 0.01): loose
+    /// (1e-4) while the displacement still changes by ≥ 1 %, a decade above it
+    /// after that, and the full drop once that would be less than a decade looser.
+    #[test]
+    fn flow_target_follows_the_displacement_residual() {
+        let t = |r| flow_target(1e-6, 0.01, r);
+        assert_eq!(t(None), 1e-4);
+        assert_eq!(t(Some(0.5)), 1e-4);
+        assert!((t(Some(2e-3)) - 2e-5).abs() < 1e-20);
+        assert_eq!(t(Some(9e-4)), 1e-6);
+        assert_eq!(t(Some(0.0)), 1e-6);
+        // Off, or a case tolerance already near the loosest target.
+        assert_eq!(flow_target(1e-6, 0.0, Some(0.5)), 1e-6);
+        assert_eq!(flow_target(2e-5, 0.01, None), 2e-5);
     }
 }

@@ -84,6 +84,7 @@ impl<'s> CoupledProblem<'s> {
                 tolerance: c.tolerance,
                 cd_tolerance: c.cd_tolerance,
                 flow_iterations: c.flow_iterations,
+                flow_tolerance_ratio: c.flow_tolerance_ratio,
                 load_scale: c.load_scale,
             },
             flow,

@@ -18,7 +18,7 @@ use crate::io::checkpoint::{read_checkpoint, Checkpoint, CheckpointError};
 use crate::{flatten_vec3, to_vec3s, Vec3};
 
 /// Keys that may change between a run and its resumption (dotted case keys).
-const MAY_CHANGE: [&str; 11] = [
+const MAY_CHANGE: [&str; 12] = [
     "title",
     "flow.max_iterations",
     "flow.residual_drop",
@@ -29,6 +29,7 @@ const MAY_CHANGE: [&str; 11] = [
     "coupling.tolerance",
     "coupling.cd_tolerance",
     "coupling.flow_iterations",
+    "coupling.flow_tolerance_ratio",
     "beam",
 ];
 
