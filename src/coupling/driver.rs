@@ -365,11 +365,17 @@ pub fn run(
         } else {
             config.flow_tolerance_ratio
         };
-        settings.numerics.residual_drop = flow_target(
-            full_drop,
-            ratio,
-            state.history.last().map(|r| r.displacement_residual),
-        );
+        let target_after = |h: &[IterationRecord]| {
+            flow_target(full_drop, ratio, h.last().map(|r| r.displacement_residual))
+        };
+        settings.numerics.residual_drop = target_after(&state.history);
+        // A tightened flow tolerance changes the map d ↦ d̃ by the loose solve's
+        // load error: the relaxation's secant must not span the change.
+        let previous_target = state
+            .history
+            .split_last()
+            .map(|(_, before)| target_after(before));
+        let map_changed = previous_target.is_some_and(|t| t != settings.numerics.residual_drop);
         let t_flow = Instant::now();
         let flow = flow::solve(mesh, state.flow.clone(), &settings, &mut |p| progress(k, p))
             .map_err(|source| FsiError::Flow {
@@ -435,6 +441,9 @@ pub fn run(
         let converged = residual < config.tolerance
             && cd_change.is_some_and(|c| c < config.cd_tolerance)
             && settings.numerics.residual_drop == full_drop;
+        if map_changed {
+            state.relaxation.get().restart();
+        }
         let next = if converged {
             current.clone()
         } else {

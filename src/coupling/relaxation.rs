@@ -24,6 +24,9 @@ pub trait Relaxation {
     fn update(&mut self, current: &[f64], answer: &[f64]) -> Vec<f64>;
     /// The factor ω used by the last update.
     fn factor(&self) -> f64;
+    /// Forgets the history behind the factor, because the map d ↦ d̃ has changed
+    /// (e.g. the flow tolerance was tightened); the next update keeps the last ω.
+    fn restart(&mut self) {}
 }
 
 /// Constant under-relaxation ω.
@@ -127,6 +130,10 @@ impl Relaxation for Aitken {
     fn factor(&self) -> f64 {
         self.omega
     }
+    /// The secant of residuals of two different maps would estimate neither.
+    fn restart(&mut self) {
+        self.previous_residual = None;
+    }
 }
 
 #[cfg(test)]
@@ -172,6 +179,28 @@ mod tests {
         assert_eq!(relax.clamps.len(), 1);
         assert_eq!(relax.clamps[0].update, 1);
         assert!((relax.clamps[0].secant + 0.5).abs() < 1e-12);
+    }
+
+    /// After a restart the next update takes the last factor (0.4 here) instead of
+    /// a secant across the change of map: with b changed to b', the step is exactly
+    /// d + 0.4 (d̃ − d), and the secant resumes from there.
+    #[test]
+    fn aitken_restart_keeps_the_last_factor() {
+        let (a, b) = (-1.5, [1.0, -2.0]);
+        let mut relax = Aitken::new(0.5);
+        let mut d = vec![0.0; 2];
+        for _ in 0..2 {
+            let answer: Vec<f64> = d.iter().zip(&b).map(|(di, bi)| a * di + bi).collect();
+            d = relax.update(&d, &answer);
+        }
+        assert!((relax.factor() - 0.4).abs() < 1e-12);
+        relax.restart();
+        let answer: Vec<f64> = d.iter().map(|di| a * di + 3.0).collect();
+        let next = relax.update(&d, &answer);
+        for ((n, di), ai) in next.iter().zip(&d).zip(&answer) {
+            assert!((n - (di + 0.4 * (ai - di))).abs() < 1e-12);
+        }
+        assert!((relax.factor() - 0.4).abs() < 1e-12);
     }
 
     #[test]
