@@ -13,7 +13,9 @@
 //! secant spoiled by incompletely converged flow solves; neither should be
 //! accepted silently. Every ω in (0, 2] converges for 0 ≤ λ < 1, and the floor
 //! 0.05 keeps the iteration moving. Each clamp is recorded ([`Clamp`]) so that
-//! the run can say so.
+//! the run can say so. When the map itself changes (the coupled run tightens its
+//! flow tolerance), [`Relaxation::restart`] drops the secant's history and the next
+//! step keeps the last factor.
 
 use serde::{Deserialize, Serialize};
 
