@@ -61,9 +61,10 @@ pub struct CouplingSpec {
     #[serde(default = "default_flow_iterations")]
     pub flow_iterations: usize,
     /// Inexact coupling: the flow solve of an iteration stops at this fraction of
-    /// the previous iteration's displacement residual, clamped to
-    /// [`[flow] residual_drop`, 1e-4]; the run converges only on a solve to
-    /// `residual_drop` (0: every solve to `residual_drop`).
+    /// the previous iteration's displacement residual, at most 1e-4 and never less
+    /// than a decade above `[flow] residual_drop` (then at `residual_drop`); the run
+    /// converges only on a solve to `residual_drop` (0: every solve to it).
+    /// The rule: [`crate::coupling::driver::flow_target`].
     #[serde(default = "default_flow_tolerance_ratio")]
     pub flow_tolerance_ratio: f64,
     #[serde(default = "default_max_map_distance")]

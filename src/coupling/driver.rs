@@ -368,14 +368,14 @@ pub fn run(
         let target_after = |h: &[IterationRecord]| {
             flow_target(full_drop, ratio, h.last().map(|r| r.displacement_residual))
         };
-        settings.numerics.residual_drop = target_after(&state.history);
+        let target = target_after(&state.history);
+        settings.numerics.residual_drop = target;
         // A tightened flow tolerance changes the map d ↦ d̃ by the loose solve's
         // load error: the relaxation's secant must not span the change.
-        let previous_target = state
+        let map_changed = state
             .history
             .split_last()
-            .map(|(_, before)| target_after(before));
-        let map_changed = previous_target.is_some_and(|t| t != settings.numerics.residual_drop);
+            .is_some_and(|(_, before)| target_after(before) != target);
         let t_flow = Instant::now();
         let flow = flow::solve(mesh, state.flow.clone(), &settings, &mut |p| progress(k, p))
             .map_err(|source| FsiError::Flow {
@@ -440,7 +440,7 @@ pub fn run(
         // Converged only on loads of a flow solved to the case's residual drop.
         let converged = residual < config.tolerance
             && cd_change.is_some_and(|c| c < config.cd_tolerance)
-            && settings.numerics.residual_drop == full_drop;
+            && target == full_drop;
         if map_changed {
             state.relaxation.get().restart();
         }
