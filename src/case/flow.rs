@@ -74,8 +74,10 @@ pub struct FlowSpec {
     /// magnitude over `cd_window` iterations.
     pub cd_tolerance: f64,
     pub cd_window: usize,
-    /// Largest relative change of ρ and p per cell and iteration.
-    pub max_relative_update: f64,
+    /// Largest relative change of ρ and p per cell and iteration (default 0.5 for
+    /// Newton with `rusanov` and the Euler model, 0.2 otherwise:
+    /// [`Numerics::default_max_relative_update`]).
+    pub max_relative_update: Option<f64>,
     /// CFL halvings after a divergence before giving up.
     pub max_retries: usize,
     /// Newton iterations without the residual halving (limiter frozen) that end a
@@ -125,7 +127,7 @@ impl Default for FlowSpec {
             max_iterations: n.max_iterations,
             cd_tolerance: n.cd_tolerance,
             cd_window: n.cd_window,
-            max_relative_update: n.max_relative_update,
+            max_relative_update: None,
             max_retries: n.max_retries,
             stall_iterations: n.stall_iterations,
             threads: None,
@@ -181,7 +183,13 @@ impl FlowSpec {
             residual_drop: self.residual_drop,
             cd_tolerance: self.cd_tolerance,
             cd_window: self.cd_window,
-            max_relative_update: self.max_relative_update,
+            max_relative_update: self
+                .max_relative_update
+                .unwrap_or(if self.model.is_viscous() {
+                    base.max_relative_update
+                } else {
+                    Numerics::default_max_relative_update(self.flux, self.time_scheme)
+                }),
             max_retries: self.max_retries,
             stall_iterations: self.stall_iterations,
             ..Numerics::default()
@@ -216,11 +224,16 @@ pub(super) fn validate_flow(f: &FlowSpec) -> Result<(), (String, String)> {
         ("phase_drop", f.phase_drop),
         ("krylov_tol", f.krylov_tol),
         ("newton_krylov_tol", f.newton_krylov_tol),
-        ("max_relative_update", f.max_relative_update),
     ] {
         if !(v > 0.0 && v < 1.0) {
             return bad(key, format!("must lie in (0, 1) (got {v})"));
         }
+    }
+    if let Some(m) = f.max_relative_update.filter(|m| !(*m > 0.0 && *m < 1.0)) {
+        return bad(
+            "max_relative_update",
+            format!("must lie in (0, 1) (got {m})"),
+        );
     }
     if !(f.newton_switch > 0.0 && f.newton_switch <= 1.0) {
         return bad(
@@ -292,6 +305,31 @@ mod tests {
             ..Default::default()
         };
         assert_eq!(validate_flow(&bad).unwrap_err().0, "flow.newton_cfl");
+    }
+
+    /// The per-cell update limit follows the flux, scheme and model unless the case
+    /// sets it; a bad value names the key.
+    #[test]
+    fn max_relative_update_defaults_by_flux() {
+        let limit = |toml_text: &str| {
+            let f: FlowSpec = toml::from_str(toml_text).unwrap();
+            f.numerics(0.004).max_relative_update
+        };
+        assert_eq!(limit(""), 0.5);
+        assert_eq!(limit("time_scheme = \"lu-sgs\""), 0.2);
+        assert_eq!(limit("model = \"laminar\""), 0.2);
+        for flux in ["slau2", "hllc", "ausm+up"] {
+            assert_eq!(limit(&format!("flux = \"{flux}\"")), 0.2);
+        }
+        assert_eq!(limit("flux = \"slau2\"\nmax_relative_update = 0.4"), 0.4);
+        let bad = FlowSpec {
+            max_relative_update: Some(1.5),
+            ..Default::default()
+        };
+        assert_eq!(
+            validate_flow(&bad).unwrap_err().0,
+            "flow.max_relative_update"
+        );
     }
 
     #[test]

@@ -178,6 +178,27 @@ impl Numerics {
         }
     }
 
+    /// The per-cell update limit of [`Default`] and of the schemes and fluxes that
+    /// gain nothing from a wider one.
+    pub const MAX_RELATIVE_UPDATE: f64 = 0.2;
+
+    /// The largest relative change of ρ and p per cell and iteration when the case
+    /// gives none (`max_relative_update`): 0.5 for Newton with Rusanov, 0.2
+    /// otherwise. On the fine rod the 0.2 limit clipped the Newton update in
+    /// 1 700–8 600 cells (of 1.9 M) per iteration while the bow shock settled.
+    /// Rusanov, 0.2 → 0.5, second order: coarse rod to 1e-10 38 → 33 iterations
+    /// (C_D the same to 10 digits), medium to 1e-8 47 → 40, fine to 1e-8 79 → 67
+    /// (763 → 744 Krylov steps); 1.0 on the medium rod took 78. With 0.5 SLAU2
+    /// took 269 iterations on the coarse rod instead of 147 and AUSM+-up 130
+    /// instead of 92, so they (and HLLC) keep 0.2 (docs/flow.md, *The per-cell
+    /// update limit*). The case reader applies it, as [`Self::default_cfl_growth`].
+    pub fn default_max_relative_update(flux: FluxScheme, scheme: TimeScheme) -> f64 {
+        match (scheme, flux) {
+            (TimeScheme::Newton, FluxScheme::Rusanov) => 0.5,
+            _ => Self::MAX_RELATIVE_UPDATE,
+        }
+    }
+
     /// The defaults of the viscous models (`laminar`, `rans-sa`): a shorter Rusanov
     /// start-up (60 iterations instead of 200), a faster CFL growth (1.5 instead of
     /// 1.1 per iteration, also the SER factor of Newton) and a later limiter freeze
@@ -230,7 +251,7 @@ impl Default for Numerics {
             residual_drop: 1e-6,
             cd_tolerance: 1e-5,
             cd_window: 50,
-            max_relative_update: 0.2,
+            max_relative_update: Self::MAX_RELATIVE_UPDATE,
             max_retries: 6,
             stall_iterations: 30,
             divergence_growth: 1e4,
