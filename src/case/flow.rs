@@ -288,48 +288,35 @@ pub(super) fn validate_flow(f: &FlowSpec) -> Result<(), (String, String)> {
 mod tests {
     use super::*;
 
-    /// Newton's CFL cap follows the flux unless the case sets it; a bad value names
-    /// the key.
+    /// The flux-dependent defaults (Newton's CFL cap, the per-cell update limit) follow
+    /// the flux, scheme and model unless the case sets them; a bad value names the key.
     #[test]
-    fn newton_cfl_defaults_by_flux() {
-        let cap = |toml_text: &str| {
+    fn newton_defaults_follow_the_flux() {
+        let num = |toml_text: &str| {
             let f: FlowSpec = toml::from_str(toml_text).unwrap();
-            f.numerics(0.004).newton_cfl_max
+            let n = f.numerics(0.004);
+            (n.newton_cfl_max, n.max_relative_update)
         };
-        assert_eq!(cap(""), 1e6);
-        assert_eq!(cap("flux = \"ausm+up\""), 1e4);
-        assert_eq!(cap("flux = \"ausm+up\"\nnewton_cfl = 1e6"), 1e6);
-        assert_eq!(cap("flux = \"slau2\"\nnewton_cfl = 300.0"), 300.0);
-        let bad = FlowSpec {
+        assert_eq!(num(""), (1e6, 0.5));
+        assert_eq!(num("flux = \"ausm+up\""), (1e4, 0.2));
+        assert_eq!(num("flux = \"slau2\""), (1e6, 0.2));
+        assert_eq!(num("flux = \"hllc\""), (1e6, 0.2));
+        assert_eq!(num("time_scheme = \"lu-sgs\"").1, 0.2);
+        assert_eq!(num("model = \"laminar\"").1, 0.2);
+        assert_eq!(num("flux = \"ausm+up\"\nnewton_cfl = 1e6").0, 1e6);
+        assert_eq!(
+            num("flux = \"slau2\"\nnewton_cfl = 300.0\nmax_relative_update = 0.4"),
+            (300.0, 0.4)
+        );
+        let mut bad = FlowSpec {
             newton_cfl: Some(0.0),
             ..Default::default()
         };
         assert_eq!(validate_flow(&bad).unwrap_err().0, "flow.newton_cfl");
-    }
-
-    /// The per-cell update limit follows the flux, scheme and model unless the case
-    /// sets it; a bad value names the key.
-    #[test]
-    fn max_relative_update_defaults_by_flux() {
-        let limit = |toml_text: &str| {
-            let f: FlowSpec = toml::from_str(toml_text).unwrap();
-            f.numerics(0.004).max_relative_update
-        };
-        assert_eq!(limit(""), 0.5);
-        assert_eq!(limit("time_scheme = \"lu-sgs\""), 0.2);
-        assert_eq!(limit("model = \"laminar\""), 0.2);
-        for flux in ["slau2", "hllc", "ausm+up"] {
-            assert_eq!(limit(&format!("flux = \"{flux}\"")), 0.2);
-        }
-        assert_eq!(limit("flux = \"slau2\"\nmax_relative_update = 0.4"), 0.4);
-        let bad = FlowSpec {
-            max_relative_update: Some(1.5),
-            ..Default::default()
-        };
-        assert_eq!(
-            validate_flow(&bad).unwrap_err().0,
-            "flow.max_relative_update"
-        );
+        bad.newton_cfl = None;
+        bad.max_relative_update = Some(1.5);
+        let key = validate_flow(&bad).unwrap_err().0;
+        assert_eq!(key, "flow.max_relative_update");
     }
 
     #[test]
