@@ -142,12 +142,13 @@ impl Default for FlowSpec {
 impl FlowSpec {
     /// The solver numerics; `limiter_length` (m) scales the limiter threshold. The
     /// keys left out take the model's defaults ([`Numerics::viscous_defaults`] for
-    /// `laminar` and `rans-sa`).
+    /// `laminar` and `rans-sa`, [`Numerics::euler_defaults`] of the flux and scheme
+    /// otherwise).
     pub fn numerics(&self, limiter_length: f64) -> Numerics {
         let base = if self.model.is_viscous() {
             Numerics::viscous_defaults()
         } else {
-            Numerics::default()
+            Numerics::euler_defaults(self.flux, self.time_scheme)
         };
         Numerics {
             flux: self.flux,
@@ -158,11 +159,7 @@ impl FlowSpec {
             limiter_length,
             time_scheme: self.time_scheme,
             cfl_start: self.cfl_start,
-            cfl_growth: self.cfl_growth.unwrap_or(if self.model.is_viscous() {
-                base.cfl_growth
-            } else {
-                Numerics::default_cfl_growth(self.flux, self.time_scheme)
-            }),
+            cfl_growth: self.cfl_growth.unwrap_or(base.cfl_growth),
             cfl_max: self.cfl,
             cfl_explicit: self.cfl_explicit,
             sgs_sweeps: self.sgs_sweeps,
@@ -183,13 +180,7 @@ impl FlowSpec {
             residual_drop: self.residual_drop,
             cd_tolerance: self.cd_tolerance,
             cd_window: self.cd_window,
-            max_relative_update: self
-                .max_relative_update
-                .unwrap_or(if self.model.is_viscous() {
-                    base.max_relative_update
-                } else {
-                    Numerics::default_max_relative_update(self.flux, self.time_scheme)
-                }),
+            max_relative_update: self.max_relative_update.unwrap_or(base.max_relative_update),
             max_retries: self.max_retries,
             stall_iterations: self.stall_iterations,
             ..Numerics::default()
@@ -220,20 +211,15 @@ pub(super) fn validate_flow(f: &FlowSpec) -> Result<(), (String, String)> {
         return bad("cfl_growth", format!("must be >= 1 (got {g})"));
     }
     for (key, v) in [
-        ("residual_drop", f.residual_drop),
-        ("phase_drop", f.phase_drop),
-        ("krylov_tol", f.krylov_tol),
-        ("newton_krylov_tol", f.newton_krylov_tol),
+        ("residual_drop", Some(f.residual_drop)),
+        ("phase_drop", Some(f.phase_drop)),
+        ("krylov_tol", Some(f.krylov_tol)),
+        ("newton_krylov_tol", Some(f.newton_krylov_tol)),
+        ("max_relative_update", f.max_relative_update),
     ] {
-        if !(v > 0.0 && v < 1.0) {
+        if let Some(v) = v.filter(|v| !(*v > 0.0 && *v < 1.0)) {
             return bad(key, format!("must lie in (0, 1) (got {v})"));
         }
-    }
-    if let Some(m) = f.max_relative_update.filter(|m| !(*m > 0.0 && *m < 1.0)) {
-        return bad(
-            "max_relative_update",
-            format!("must lie in (0, 1) (got {m})"),
-        );
     }
     if !(f.newton_switch > 0.0 && f.newton_switch <= 1.0) {
         return bad(

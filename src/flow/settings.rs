@@ -191,11 +191,21 @@ impl Numerics {
     /// (763 → 744 Krylov steps); 1.0 on the medium rod took 78. With 0.5 SLAU2
     /// took 269 iterations on the coarse rod instead of 147 and AUSM+-up 130
     /// instead of 92, so they (and HLLC) keep 0.2 (docs/flow.md, *The per-cell
-    /// update limit*). The case reader applies it, as [`Self::default_cfl_growth`].
+    /// update limit*). The case reader applies it ([`Self::euler_defaults`]).
     pub fn default_max_relative_update(flux: FluxScheme, scheme: TimeScheme) -> f64 {
         match (scheme, flux) {
             (TimeScheme::Newton, FluxScheme::Rusanov) => 0.5,
             _ => Self::MAX_RELATIVE_UPDATE,
+        }
+    }
+
+    /// The defaults of the Euler model for a flux and time scheme: [`Default`] with
+    /// the CFL growth and the per-cell update limit of that pair.
+    pub fn euler_defaults(flux: FluxScheme, scheme: TimeScheme) -> Self {
+        Self {
+            cfl_growth: Self::default_cfl_growth(flux, scheme),
+            max_relative_update: Self::default_max_relative_update(flux, scheme),
+            ..Self::default()
         }
     }
 
