@@ -3,6 +3,8 @@
 //!
 //! Conservative state U = (ρ, ρu, ρv, ρw, ρE) with E = e + |u|²/2, e = p/((γ−1)ρ).
 
+use nalgebra::{SMatrix, SVector};
+
 use crate::Vec3;
 
 /// Conservative variables (ρ kg/m³, ρu kg/(m² s) ×3, ρE J/m³).
@@ -130,6 +132,48 @@ impl Gas {
     /// (SLAU2's √(½(|u_L|² + |u_R|²)) term), which |uₙ| + c does not bound on faces
     /// along a hypersonic stream; an operator that under-estimates the dissipation makes
     /// LU-SGS unstable at large CFL.
+    /// The Euler normal-flux Jacobian A_n = ∂(F·n)/∂U at `w` (Hirsch, *Numerical
+    /// Computation of Internal and External Flows* 2, 1990, §16.1; q² = |u|²,
+    /// H the total enthalpy): rows mass, momentum, energy,
+    /// [0, nᵀ, 0];
+    /// [½(γ−1)q² n − uₙ u, u nᵀ − (γ−1) n uᵀ + uₙ I, (γ−1) n];
+    /// [uₙ(½(γ−1)q² − H), H nᵀ − (γ−1) uₙ uᵀ, γ uₙ].
+    pub fn normal_flux_jacobian(&self, w: &Prim, n: &Vec3) -> SMatrix<f64, 5, 5> {
+        let (u, un, g1) = (w.vel, w.vel.dot(n), self.gm1);
+        let (phi2, h) = (0.5 * g1 * u.norm_squared(), self.total_enthalpy(w));
+        let mut a = SMatrix::<f64, 5, 5>::zeros();
+        for j in 0..3 {
+            a[(0, j + 1)] = n[j];
+            a[(4, j + 1)] = h * n[j] - g1 * un * u[j];
+        }
+        for i in 0..3 {
+            a[(i + 1, 0)] = phi2 * n[i] - un * u[i];
+            for j in 0..3 {
+                a[(i + 1, j + 1)] = u[i] * n[j] - g1 * n[i] * u[j];
+            }
+            a[(i + 1, i + 1)] += un;
+            a[(i + 1, 4)] = g1 * n[i];
+        }
+        a[(4, 0)] = un * (phi2 - h);
+        a[(4, 4)] = self.gamma * un;
+        a
+    }
+
+    /// ∂(|uₙ| + c)/∂U at `w`, the gradient of [`Self::max_wave_speed`]:
+    /// sign(uₙ) [−uₙ, nᵀ, 0]/ρ + γ/(2ρc) [½(γ−1)q² − p/ρ, −(γ−1)uᵀ, γ−1].
+    pub fn max_wave_speed_gradient(&self, w: &Prim, n: &Vec3) -> SVector<f64, 5> {
+        let (u, un, g1) = (w.vel, w.vel.dot(n), self.gm1);
+        let sign = if un < 0.0 { -1.0 } else { 1.0 };
+        let k = self.gamma / (2.0 * w.rho * self.sound_speed(w));
+        let mut g = SVector::<f64, 5>::zeros();
+        g[0] = -sign * un / w.rho + k * (0.5 * g1 * u.norm_squared() - w.p / w.rho);
+        for j in 0..3 {
+            g[j + 1] = sign * n[j] / w.rho - k * g1 * u[j];
+        }
+        g[4] = k * g1;
+        g
+    }
+
     #[inline]
     pub fn spectral_radius(&self, w: &Prim) -> f64 {
         w.vel.norm() + self.sound_speed(w)

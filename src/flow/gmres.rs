@@ -191,12 +191,11 @@ impl Krylov {
             // orthogonal to 10⁻⁷ of its original length, which a stagnating cycle's
             // small ‖w‖ would amplify into a dependent basis. Each pass reads w and
             // the basis once (modified Gram–Schmidt reads w j + 1 times).
-            let w_norm = s.dot(&self.w, &self.w).sqrt();
-            self.orthogonalize(s, j, &mut h);
-            if s.dot(&self.w, &self.w).sqrt() < REORTHOGONALIZE * w_norm {
-                self.orthogonalize(s, j, &mut h);
+            let (before, mut after) = self.orthogonalize(s, j, &mut h);
+            if after < REORTHOGONALIZE * REORTHOGONALIZE * before {
+                after = self.orthogonalize(s, j, &mut h).1;
             }
-            let hn = s.dot(&self.w, &self.w).sqrt();
+            let hn = after.sqrt();
             h[j + 1][j] = hn;
             for i in 0..j {
                 let t = cs[i] * h[i][j] + sn[i] * h[i + 1][j];
@@ -244,63 +243,57 @@ impl Krylov {
     }
 
     /// w ← w − Σ_{i ≤ j} ⟨w, v_i⟩ v_i (one classical Gram–Schmidt pass), the
-    /// coefficients added to column j of `h`.
-    fn orthogonalize(&mut self, s: &NewtonSystem, j: usize, h: &mut [Vec<f64>]) {
+    /// coefficients added to column j of `h`. Returns ⟨w, w⟩ before and after, each
+    /// summed in the pass that reads w anyway.
+    fn orthogonalize(&mut self, s: &NewtonSystem, j: usize, h: &mut [Vec<f64>]) -> (f64, f64) {
         let (w, basis) = (&self.w, &self.v[..=j]);
-        let c = super::reduction::sums(w.len(), j + 1, |cell, acc| {
+        let mut c = super::reduction::sums(w.len(), j + 2, |cell, acc| {
             let wt = s.weights(cell);
+            let wc = &w[cell];
             for (a, v) in acc.iter_mut().zip(basis) {
                 *a += (0..5)
-                    .map(|k| w[cell][k] * f64::from(v[cell][k]) * wt[k])
+                    .map(|k| wc[k] * f64::from(v[cell][k]) * wt[k])
                     .sum::<f64>();
             }
+            acc[j + 1] += (0..5).map(|k| wc[k] * wc[k] * wt[k]).sum::<f64>();
         });
-        self.w.par_iter_mut().enumerate().for_each(|(cell, w)| {
+        let before = c.pop().unwrap_or(0.0);
+        let after = super::reduction::update_and_sum(&mut self.w, |cell, w| {
             for (ci, v) in c.iter().zip(basis) {
                 for k in 0..5 {
                     w[k] -= ci * f64::from(v[cell][k]);
                 }
             }
+            let wt = s.weights(cell);
+            (0..5).map(|k| w[k] * w[k] * wt[k]).sum::<f64>()
         });
         for (i, ci) in c.iter().enumerate() {
             h[i][j] += ci;
         }
+        (before, after)
     }
 
     /// w = (V/Δt) z + [R(U + ε z) − R(U)]/ε, R evaluated in `ws`.
     fn apply(&mut self, s: &NewtonSystem, ws: &mut Workspace) {
         let z = &self.z;
-        let zmax = z
+        // ε: 1e-7 of the free-stream scales, but never more than 1e-3 of the local
+        // density or total energy (near-vacuum cells must stay physical); the
+        // largest scaled |z| and the smallest U/|z| in one pass.
+        let ratio = |u: f64, z: f64| if z != 0.0 { u / z.abs() } else { f64::INFINITY };
+        let (zmax, local) = z
             .par_iter()
-            .map(|x| {
-                (0..5)
-                    .map(|k| (x[k] / s.scale[k]).abs())
-                    .fold(0.0, f64::max)
+            .zip(s.u.par_iter())
+            .map(|(z, u)| {
+                let zmax = (0..5)
+                    .map(|k| (z[k] / s.scale[k]).abs())
+                    .fold(0.0, f64::max);
+                (zmax, ratio(u[0], z[0]).min(ratio(u[4], z[4])))
             })
-            .reduce(|| 0.0, f64::max);
+            .reduce(|| (0.0, f64::INFINITY), |a, b| (a.0.max(b.0), a.1.min(b.1)));
         if zmax == 0.0 {
             self.w.iter_mut().for_each(|x| *x = [0.0; 5]);
             return;
         }
-        // ε: 1e-7 of the free-stream scales, but never more than 1e-3 of the local
-        // density or total energy (near-vacuum cells must stay physical).
-        let local = z
-            .par_iter()
-            .zip(s.u.par_iter())
-            .map(|(z, u)| {
-                let a = if z[0] != 0.0 {
-                    u[0] / z[0].abs()
-                } else {
-                    f64::INFINITY
-                };
-                let b = if z[4] != 0.0 {
-                    u[4] / z[4].abs()
-                } else {
-                    f64::INFINITY
-                };
-                a.min(b)
-            })
-            .reduce(|| f64::INFINITY, f64::min);
         let eps = (1e-7 / zmax).min(1e-3 * local);
         self.perturbed
             .par_iter_mut()

@@ -3,11 +3,12 @@
 //! condition, the preconditioner of the Newton–Krylov stepper ([`super::newton`]).
 //!
 //! R₁_i = Σ_f ±F̂(U_o, U_n; n_f)|S_f| (first order, ghost states G(U_o) on the
-//! boundary). Each face's ∂F̂/∂U_o and ∂F̂/∂U_n (on the boundary, the total
-//! derivative through the ghost) are taken by one-sided differences in the
-//! conservative variables with steps h_k = 10⁻⁷ (|U_k| + 10⁻² s_k), s the
-//! free-stream scales: truncation and round-off errors ≈ 10⁻⁷ relative, ample for a
-//! preconditioner (the Newton matrix-vector products use the full residual).
+//! boundary). An internal face's ∂F̂/∂U_o and ∂F̂/∂U_n are exact for Rusanov
+//! (analytic, [`super::flux::rusanov_jacobians`]); for the other fluxes, and on the
+//! boundary (the total derivative through the ghost), they are taken by one-sided
+//! differences in the conservative variables with steps h_k = 10⁻⁷ (|U_k| + 10⁻² s_k),
+//! s the free-stream scales: truncation and round-off errors ≈ 10⁻⁷ relative, ample
+//! for a preconditioner (the Newton matrix-vector products use the full residual).
 //! Stored in compressed rows with sorted columns for the block ILU(0) of [`super::ilu`],
 //! in single precision (mixed-precision preconditioning: the blocks are computed
 //! and factorised in double precision, stored in single, which halves the memory
@@ -229,10 +230,14 @@ impl FaceFlux<'_> {
         m
     }
 
-    /// [∂F̂/∂U_L, ∂F̂/∂U_R] of an internal face (each side's primitive state and the
-    /// unperturbed flux computed once).
+    /// [∂F̂/∂U_L, ∂F̂/∂U_R] of an internal face: exact for Rusanov
+    /// ([`super::flux::rusanov_jacobians`]), else by differences (each side's
+    /// primitive state and the unperturbed flux computed once).
     fn internal(&self, ul: &Cons, ur: &Cons, n: &crate::Vec3, omega: f64) -> [Block; 2] {
         let (l, r) = (self.gas.to_prim(ul), self.gas.to_prim(ur));
+        if self.flux == FluxScheme::Rusanov {
+            return super::flux::rusanov_jacobians(self.gas, &l, &r, n);
+        }
         let f = |a: &Prim, b: &Prim| self.flux.flux(self.gas, a, b, n, self.mach_inf, omega);
         let f0 = Vec5::from(f(&l, &r));
         [

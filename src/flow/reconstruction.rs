@@ -54,22 +54,52 @@ pub fn gradients(
     ghost: &[Prim],
     grad: &mut [[Vec3; 5]],
 ) {
-    grad.par_iter_mut().enumerate().for_each(|(c, g)| {
-        let xc = mesh.cell_centroid[c];
-        let qc = q_of(&prim[c]);
-        let mut b = [Vec3::zeros(); 5];
-        for &f in mesh.cell_faces(c) {
-            let dx = neighbour_centroid(mesh, &d.ghost_centroid, f, c, d.n_internal) - xc;
-            let w = 1.0 / dx.norm_squared();
-            let qn = q_of(across(mesh, d, prim, ghost, f, c));
-            for k in 0..5 {
-                b[k] += dx * (w * (qn[k] - qc[k]));
-            }
-        }
+    grad.par_iter_mut()
+        .enumerate()
+        .for_each(|(c, g)| *g = cell_gradient(mesh, d, prim, ghost, c));
+}
+
+/// The gradients and the limiter values φ in one pass over the cells (a cell's φ
+/// needs its own gradient only).
+pub fn limited_gradients(
+    mesh: &FluidMesh,
+    d: &Discretization,
+    prim: &[Prim],
+    ghost: &[Prim],
+    limiter: &Limiter,
+    grad: &mut [[Vec3; 5]],
+    phi: &mut [[f64; 5]],
+) {
+    grad.par_iter_mut()
+        .zip(phi.par_iter_mut())
+        .enumerate()
+        .for_each(|(c, (g, p))| {
+            *g = cell_gradient(mesh, d, prim, ghost, c);
+            *p = limiter.cell(mesh, d, prim, ghost, g, c);
+        });
+}
+
+/// ∇q of cell `c`: the weighted least-squares fit to its neighbours and ghosts.
+#[inline]
+fn cell_gradient(
+    mesh: &FluidMesh,
+    d: &Discretization,
+    prim: &[Prim],
+    ghost: &[Prim],
+    c: usize,
+) -> [Vec3; 5] {
+    let xc = mesh.cell_centroid[c];
+    let qc = q_of(&prim[c]);
+    let mut b = [Vec3::zeros(); 5];
+    for &f in mesh.cell_faces(c) {
+        let dx = neighbour_centroid(mesh, &d.ghost_centroid, f, c, d.n_internal) - xc;
+        let w = 1.0 / dx.norm_squared();
+        let qn = q_of(across(mesh, d, prim, ghost, f, c));
         for k in 0..5 {
-            g[k] = d.lsq_inv[c] * b[k];
+            b[k] += dx * (w * (qn[k] - qc[k]));
         }
-    });
+    }
+    std::array::from_fn(|k| d.lsq_inv[c] * b[k])
 }
 
 /// Venkatakrishnan limiter Φ(Δ₋, Δ₊; ε²), with the common factor Δ₋ cancelled:
@@ -86,47 +116,62 @@ fn venkat(dm: f64, dp: f64, eps2: f64) -> f64 {
     }
 }
 
-/// Limiter values φ per cell and variable. `k` is Venkatakrishnan's K, `l_ref` the
-/// reference length, `q_ref` the variable scales (ρ∞, V∞, V∞, V∞, p∞).
-#[allow(clippy::too_many_arguments)]
-pub fn limiters(
-    mesh: &FluidMesh,
-    d: &Discretization,
-    prim: &[Prim],
-    ghost: &[Prim],
-    grad: &[[Vec3; 5]],
-    k: f64,
-    l_ref: f64,
-    q_ref: &[f64; 5],
-    phi: &mut [[f64; 5]],
-) {
-    phi.par_iter_mut().enumerate().for_each(|(c, out)| {
+/// The Venkatakrishnan limiter's constants: K, the reference length and the
+/// variable scales (ρ∞, V∞, V∞, V∞, p∞).
+#[derive(Debug, Clone, Copy)]
+pub struct Limiter {
+    pub k: f64,
+    pub l_ref: f64,
+    pub q_ref: [f64; 5],
+}
+
+impl Limiter {
+    /// φ per variable of cell `c` with gradient `grad`.
+    ///
+    /// The minimum over the faces is taken without evaluating Φ at every face:
+    /// with Δ₊ fixed by the sign of Δ₋, min(1, Φ) is non-increasing in
+    /// t = Δ₋/Δ₊ ≥ 0 (Φ ≥ 1 for t ≤ ½, and dΦ/dt < 0 for t > ¼), so the smallest
+    /// value over the faces is that of the largest positive Δ₋ (with
+    /// Δ₊ = q_max − q_c) or of the most negative one (with q_min − q_c): two
+    /// evaluations per variable instead of one per face.
+    #[inline]
+    fn cell(
+        &self,
+        mesh: &FluidMesh,
+        d: &Discretization,
+        prim: &[Prim],
+        ghost: &[Prim],
+        grad: &[Vec3; 5],
+        c: usize,
+    ) -> [f64; 5] {
         let qc = q_of(&prim[c]);
+        let xc = mesh.cell_centroid[c];
         let (mut qmin, mut qmax) = (qc, qc);
+        let (mut dm_min, mut dm_max) = ([0.0f64; 5], [0.0f64; 5]);
         for &f in mesh.cell_faces(c) {
             let qn = q_of(across(mesh, d, prim, ghost, f, c));
+            let r = mesh.face_centroid[f] - xc;
             for v in 0..5 {
                 qmin[v] = qmin[v].min(qn[v]);
                 qmax[v] = qmax[v].max(qn[v]);
+                let dm = grad[v].dot(&r);
+                dm_min[v] = dm_min[v].min(dm);
+                dm_max[v] = dm_max[v].max(dm);
             }
         }
-        let s = (k * d.h[c] / l_ref).powi(3);
-        let xc = mesh.cell_centroid[c];
-        *out = [1.0; 5];
-        for &f in mesh.cell_faces(c) {
-            let r = mesh.face_centroid[f] - xc;
-            for v in 0..5 {
-                let dm = grad[c][v].dot(&r);
-                let dp = if dm > 0.0 {
-                    qmax[v] - qc[v]
-                } else {
-                    qmin[v] - qc[v]
-                };
-                let eps2 = s * q_ref[v] * q_ref[v];
-                out[v] = out[v].min(venkat(dm, dp, eps2));
+        let s = (self.k * d.h[c] / self.l_ref).powi(3);
+        std::array::from_fn(|v| {
+            let eps2 = s * self.q_ref[v] * self.q_ref[v];
+            let mut p = 1.0f64;
+            if dm_max[v] > 0.0 {
+                p = p.min(venkat(dm_max[v], qmax[v] - qc[v], eps2));
             }
-        }
-    });
+            if dm_min[v] < 0.0 {
+                p = p.min(venkat(dm_min[v], qmin[v] - qc[v], eps2));
+            }
+            p
+        })
+    }
 }
 
 /// MUSCL face value of cell `c` at point `x`: q_c + φ ∇q·(x − x_c).
@@ -144,4 +189,34 @@ pub fn face_state(
     prim_of(&std::array::from_fn(|v| {
         q[v] + phi[c][v] * grad[c][v].dot(&r)
     }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::venkat;
+
+    /// What [`super::Limiter::cell`] relies on: for fixed Δ₊ and ε², min(1, Φ) does
+    /// not increase with Δ₋/Δ₊ ≥ 0, so its minimum over a cell's faces is its value
+    /// at the extreme Δ₋. Checked on a fine grid of t = Δ₋/Δ₊ from 0 to 50 and
+    /// ε²/Δ₊² from 0 to 10⁴, for both signs of Δ₊ and for Δ₊ = 0.
+    #[test]
+    fn venkatakrishnan_is_non_increasing_in_the_projected_difference() {
+        for dp in [2.5f64, -0.7, 0.0] {
+            for e in [0.0, 1e-6, 1e-2, 0.3, 1.0, 7.0, 1e4] {
+                let eps2 = e * if dp == 0.0 { 1.0 } else { dp * dp };
+                let sign: f64 = if dp < 0.0 { -1.0 } else { 1.0 };
+                let mut prev = f64::INFINITY;
+                for i in 0..=20_000 {
+                    let dm = sign * 50.0 * i as f64 / 20_000.0 * dp.abs().max(1.0);
+                    let phi = venkat(dm, dp, eps2);
+                    assert!((0.0..=1.0).contains(&phi), "phi {phi} at dm {dm}, dp {dp}");
+                    assert!(
+                        phi <= prev * (1.0 + 1e-15),
+                        "increases at dm {dm}, dp {dp}, eps2 {eps2}"
+                    );
+                    prev = phi;
+                }
+            }
+        }
+    }
 }

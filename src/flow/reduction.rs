@@ -35,6 +35,24 @@ pub fn sums(n: usize, m: usize, f: impl Fn(usize, &mut [f64]) + Sync) -> Vec<f64
     total
 }
 
+/// Updates every item of `v` by `f(i, &mut v[i])` in parallel and returns Σ of
+/// what `f` returns, summed in the blocks of [`sum`]: the same bits as a `sum` over
+/// the updated items, on any number of threads.
+pub fn update_and_sum<T: Send>(v: &mut [T], f: impl Fn(usize, &mut T) -> f64 + Sync) -> f64 {
+    let blocks: Vec<f64> = v
+        .par_chunks_mut(BLOCK)
+        .enumerate()
+        .map(|(b, chunk)| {
+            chunk
+                .iter_mut()
+                .enumerate()
+                .map(|(i, x)| f(b * BLOCK + i, x))
+                .sum()
+        })
+        .collect();
+    blocks.iter().sum()
+}
+
 #[cfg(test)]
 mod tests {
     /// Same bits on 1 and 2 threads, and equal to the serial sum within round-off.
@@ -65,5 +83,17 @@ mod tests {
         });
         assert_eq!(v[0].to_bits(), super::sum(n, f).to_bits());
         assert_eq!(v[1].to_bits(), super::sum(n, |i| 2.0 * f(i)).to_bits());
+    }
+
+    /// The update's sum: the same bits as the scalar sum over the updated items.
+    #[test]
+    fn update_and_sum_matches_the_sum_of_the_update() {
+        let n = 50_001;
+        let mut v: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
+        let total = super::update_and_sum(&mut v, |i, x| {
+            *x = *x * 3.0 + i as f64;
+            *x * *x
+        });
+        assert_eq!(total.to_bits(), super::sum(n, |i| v[i] * v[i]).to_bits());
     }
 }

@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use super::discretization::Discretization;
 use super::flux::FluxScheme;
 use super::gas::{Cons, Gas, Prim};
-use super::reconstruction::{face_state, gradients, limiters};
+use super::reconstruction::{face_state, gradients, limited_gradients, Limiter};
 use super::shock_sensor::{cell_pressure_sensor, face_sensor};
 use super::viscous::{add_viscous_fluxes, Transport, ViscousWorkspace};
 use crate::mesh::FluidMesh;
@@ -36,6 +36,8 @@ pub struct ResidualOptions {
 #[derive(Debug, Clone)]
 pub struct Workspace {
     pub prim: Vec<Prim>,
+    /// Spectral radius |u| + c per cell, m/s.
+    pub radius: Vec<f64>,
     /// Ghost state per boundary face, from the cell values (for gradients).
     pub ghost: Vec<Prim>,
     pub grad: Vec<[Vec3; 5]>,
@@ -75,6 +77,7 @@ impl Workspace {
         };
         Self {
             prim: vec![zero; nc],
+            radius: vec![0.0; nc],
             ghost: vec![zero; nb],
             grad: vec![[Vec3::zeros(); 5]; nc],
             phi: vec![[0.0; 5]; nc],
@@ -102,9 +105,13 @@ pub fn residual(
     let ni = d.n_internal;
     ws.prim
         .par_iter_mut()
+        .zip(ws.radius.par_iter_mut())
         .zip(u.par_iter())
-        .for_each(|(w, u)| *w = gas.to_prim(u));
-    let prim = &ws.prim;
+        .for_each(|((w, s), u)| {
+            *w = gas.to_prim(u);
+            *s = gas.spectral_radius(w);
+        });
+    let (prim, radius) = (&ws.prim, &ws.radius);
     ws.ghost.par_iter_mut().enumerate().for_each(|(b, g)| {
         let f = ni + b;
         *g = d.bc[b].ghost(gas, &prim[mesh.owner[f]], &d.normal[f], &opt.inf);
@@ -113,30 +120,35 @@ pub fn residual(
     if opt.flux.uses_shock_sensor() && !frozen {
         cell_pressure_sensor(mesh, d, prim, &ws.ghost, &mut ws.shock_sensor);
     }
-    if opt.second_order || opt.viscous.is_some() {
-        gradients(mesh, d, prim, &ws.ghost, &mut ws.grad);
-    }
     if opt.second_order && !frozen {
-        let q_ref = [
-            opt.inf.rho,
-            opt.inf.vel.norm(),
-            opt.inf.vel.norm(),
-            opt.inf.vel.norm(),
-            opt.inf.p,
-        ];
-        limiters(
+        let v = opt.inf.vel.norm();
+        let limiter = Limiter {
+            k: opt.limiter_k,
+            l_ref: opt.l_ref,
+            q_ref: [opt.inf.rho, v, v, v, opt.inf.p],
+        };
+        limited_gradients(
             mesh,
             d,
             prim,
             &ws.ghost,
-            &ws.grad,
-            opt.limiter_k,
-            opt.l_ref,
-            &q_ref,
+            &limiter,
+            &mut ws.grad,
             &mut ws.phi,
         );
+    } else if opt.second_order || opt.viscous.is_some() {
+        gradients(mesh, d, prim, &ws.ghost, &mut ws.grad);
     }
     let (grad, phi, omega) = (&ws.grad, &ws.phi, &ws.shock_sensor);
+    // ω of a face; 1 (no shock) for the fluxes without the control.
+    let sensed = opt.flux.uses_shock_sensor();
+    let sensor = |f: usize| {
+        if sensed {
+            face_sensor(mesh, d, omega, f)
+        } else {
+            1.0
+        }
+    };
     let rec = |c: usize, f: usize| -> Prim {
         if opt.second_order {
             face_state(mesh, prim, grad, phi, c, &mesh.face_centroid[f])
@@ -158,13 +170,9 @@ pub fn residual(
             if fell_back {
                 (l, r) = (prim[o], prim[nb]);
             }
-            let w = face_sensor(mesh, d, omega, f);
-            let fl = opt.flux.flux(gas, &l, &r, n, opt.mach_inf, w);
+            let fl = opt.flux.flux(gas, &l, &r, n, opt.mach_inf, sensor(f));
             *flux = fl.map(|v| v * d.area[f]);
-            *lam = gas
-                .spectral_radius(&prim[o])
-                .max(gas.spectral_radius(&prim[nb]))
-                * d.area[f];
+            *lam = radius[o].max(radius[nb]) * d.area[f];
             usize::from(fell_back)
         })
         .sum();
@@ -186,19 +194,17 @@ pub fn residual(
             if !g.is_physical() {
                 g = d.bc[b].ghost(gas, &prim[o], n, &opt.inf);
             }
-            let w = face_sensor(mesh, d, omega, f);
-            let fl = opt.flux.flux(gas, &l, &g, n, opt.mach_inf, w);
+            let fl = opt.flux.flux(gas, &l, &g, n, opt.mach_inf, sensor(f));
             *wall = l;
             if d.bc[b].is_mirror() {
                 // The wall carries momentum only along n: its pressure is the flux's p½.
                 wall.p = fl[1] * n.x + fl[2] * n.y + fl[3] * n.z;
             }
             *flux = fl.map(|v| v * d.area[f]);
-            let radius = gas.spectral_radius(&prim[o]);
             *lam = if d.bc[b].is_mirror() {
-                opt.flux.mirror_stiffness() * radius * d.area[f]
+                opt.flux.mirror_stiffness() * radius[o] * d.area[f]
             } else {
-                radius.max(gas.spectral_radius(&g)) * d.area[f]
+                radius[o].max(gas.spectral_radius(&g)) * d.area[f]
             };
             usize::from(fell_back)
         })

@@ -15,7 +15,7 @@ mod slau2;
 pub use ausm_plus_up::ausm_plus_up;
 pub use hll::{antidiffusion_weight, hll, towards_hll};
 pub use hllc::hllc;
-pub use rusanov::rusanov;
+pub use rusanov::{rusanov, rusanov_jacobians};
 pub use slau2::slau2;
 
 use serde::{Deserialize, Serialize};
