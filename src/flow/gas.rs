@@ -126,12 +126,6 @@ impl Gas {
         w.vel.dot(n).abs() + self.sound_speed(w)
     }
 
-    /// |u| + c, m/s: the face spectral radius of the implicit operator. It bounds the
-    /// dissipation of every flux here, including the AUSM-family pressure fluxes whose
-    /// velocity diffusion scales with the full speed |u| rather than with |uₙ| + c
-    /// (SLAU2's √(½(|u_L|² + |u_R|²)) term), which |uₙ| + c does not bound on faces
-    /// along a hypersonic stream; an operator that under-estimates the dissipation makes
-    /// LU-SGS unstable at large CFL.
     /// The Euler normal-flux Jacobian A_n = ∂(F·n)/∂U at `w` (Hirsch, *Numerical
     /// Computation of Internal and External Flows* 2, 1990, §16.1; q² = |u|²,
     /// H the total enthalpy): rows mass, momentum, energy,
@@ -174,6 +168,12 @@ impl Gas {
         g
     }
 
+    /// |u| + c, m/s: the face spectral radius of the implicit operator. It bounds the
+    /// dissipation of every flux here, including the AUSM-family pressure fluxes whose
+    /// velocity diffusion scales with the full speed |u| rather than with |uₙ| + c
+    /// (SLAU2's √(½(|u_L|² + |u_R|²)) term), which |uₙ| + c does not bound on faces
+    /// along a hypersonic stream; an operator that under-estimates the dissipation makes
+    /// LU-SGS unstable at large CFL.
     #[inline]
     pub fn spectral_radius(&self, w: &Prim) -> f64 {
         w.vel.norm() + self.sound_speed(w)

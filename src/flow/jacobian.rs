@@ -21,7 +21,7 @@ use rayon::prelude::*;
 use super::discretization::Discretization;
 use super::flux::FluxScheme;
 use super::gas::{Cons, Gas, Prim};
-use super::shock_sensor::face_sensor;
+use super::shock_sensor::flux_face_sensor;
 use crate::mesh::FluidMesh;
 
 pub type Block = SMatrix<f64, 5, 5>;
@@ -149,7 +149,7 @@ impl BlockMatrix {
         let face_slot = &self.face_slot;
         (0..ni).into_par_iter().for_each(|f| {
             let (o, nb) = (mesh.owner[f], mesh.neighbour[f]);
-            let w = face_sensor(mesh, d, omega, f);
+            let w = flux_face_sensor(flux, mesh, d, omega, f);
             let [jo, jn] = face.internal(&u[o], &u[nb], &d.normal[f], w);
             let k = diffusion * kappa(f);
             let a = d.area[f];
@@ -164,7 +164,7 @@ impl BlockMatrix {
             .enumerate()
             .for_each(|(b, jac)| {
                 let f = ni + b;
-                let w = face_sensor(mesh, d, omega, f);
+                let w = flux_face_sensor(flux, mesh, d, omega, f);
                 *jac = face.boundary(&u[mesh.owner[f]], &d.normal[f], &d.bc[b], w) * d.area[f]
                     + diffusion * kappa(f);
             });

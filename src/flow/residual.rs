@@ -8,7 +8,7 @@ use super::discretization::Discretization;
 use super::flux::FluxScheme;
 use super::gas::{Cons, Gas, Prim};
 use super::reconstruction::{face_state, gradients, limited_gradients, Limiter};
-use super::shock_sensor::{cell_pressure_sensor, face_sensor};
+use super::shock_sensor::{cell_pressure_sensor, flux_face_sensor};
 use super::viscous::{add_viscous_fluxes, Transport, ViscousWorkspace};
 use crate::mesh::FluidMesh;
 use crate::Vec3;
@@ -140,15 +140,7 @@ pub fn residual(
         gradients(mesh, d, prim, &ws.ghost, &mut ws.grad);
     }
     let (grad, phi, omega) = (&ws.grad, &ws.phi, &ws.shock_sensor);
-    // ω of a face; 1 (no shock) for the fluxes without the control.
-    let sensed = opt.flux.uses_shock_sensor();
-    let sensor = |f: usize| {
-        if sensed {
-            face_sensor(mesh, d, omega, f)
-        } else {
-            1.0
-        }
-    };
+    let sensor = |f: usize| flux_face_sensor(opt.flux, mesh, d, omega, f);
     let rec = |c: usize, f: usize| -> Prim {
         if opt.second_order {
             face_state(mesh, prim, grad, phi, c, &mesh.face_centroid[f])

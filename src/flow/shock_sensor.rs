@@ -8,6 +8,7 @@
 use rayon::prelude::*;
 
 use super::discretization::Discretization;
+use super::flux::FluxScheme;
 use super::gas::Prim;
 use super::reconstruction::across;
 use crate::mesh::FluidMesh;
@@ -27,6 +28,24 @@ pub fn cell_pressure_sensor(
             m.min(pc.min(pn) / pc.max(pn))
         });
     });
+}
+
+/// ω_f of face `f` as `flux` reads it: [`face_sensor`] for the fluxes with the
+/// anti-diffusion control, 1 for the others (which ignore ω; their `omega` is not
+/// looked up).
+#[inline]
+pub fn flux_face_sensor(
+    flux: FluxScheme,
+    mesh: &FluidMesh,
+    d: &Discretization,
+    omega: &[f64],
+    f: usize,
+) -> f64 {
+    if flux.uses_shock_sensor() {
+        face_sensor(mesh, d, omega, f)
+    } else {
+        1.0
+    }
 }
 
 /// ω_f of face `f` from the cell values.
