@@ -40,46 +40,56 @@ pub struct NewtonStepper {
 }
 
 /// The Eisenstat–Walker forcing term, the relative tolerance of each linear solve
-/// (SIAM J. Sci. Comput. 17 (1996) 16–32, choice 2 with γ = 0.9, α = 2):
-/// η_k = γ (‖R_k‖/‖R_{k−1}‖)², kept within [η_min, [`Self::MAX`]] (their safeguard
-/// η_k ≥ γ η_{k−1}², applied only when that exceeds 0.1, cannot act below η = 0.33
-/// and so is absent). Loose
-/// while the residual falls slowly (the pseudo-transient and limiter-switching
-/// phase, where a tighter solve buys nothing), tight in the quadratic end-game.
+/// (SIAM J. Sci. Comput. 17 (1996) 16–32, choice 2 with γ = 0.9, α = 2, and their
+/// safeguard; Kelley, *Iterative Methods for Linear and Nonlinear Equations*, SIAM
+/// 1995, §6.3): η_k = γ (‖R_k‖/‖R_{k−1}‖)², raised to γ η_{k−1}² when that exceeds
+/// 0.1 (so that one large drop does not tighten a loose solve at once), kept within
+/// [η_min, [`Self::MAX`]]. Loose while the residual falls slowly (the
+/// pseudo-transient and limiter-switching phase, where a tighter solve buys
+/// nothing), tight in the quadratic end-game.
 #[derive(Debug, Clone, Copy)]
 struct Forcing {
     prev_norm: f64,
+    prev_eta: f64,
 }
 
 impl Forcing {
     const GAMMA: f64 = 0.9;
-    /// Loosest tolerance: the coarse paper rod converges in the same 14 Newton
-    /// iterations with 0.05, 0.1 and 0.3, and 0.3 needs the fewest Krylov steps.
-    const MAX: f64 = 0.3;
+    /// Loosest tolerance, Kelley's η_max. Measured against 0.3 (docs/flow.md,
+    /// *The forcing term's ceiling*): the fine rod's limiter-switching phase takes
+    /// 561 Krylov steps instead of 754, because a tight solve there buys a step
+    /// that the next residual does not follow.
+    const MAX: f64 = 0.9;
 
     fn new() -> Self {
         Self {
             prev_norm: f64::NAN,
+            prev_eta: f64::NAN,
         }
     }
 
     /// η for a right-hand side of norm `norm`, at least `eta_min`, and at least half
     /// the reduction the solve still needs (`needed`: the stop's residual drop over
-    /// the current one), so that the last step does not oversolve (Kelley,
-    /// *Iterative Methods for Linear and Nonlinear Equations*, SIAM 1995, Eq. 6.20).
+    /// the current one), so that the last step does not oversolve (Kelley 1995,
+    /// Eq. 6.20).
     fn next(&mut self, norm: f64, eta_min: f64, needed: f64) -> f64 {
-        let eta = if self.prev_norm.is_finite() && self.prev_norm > 0.0 {
+        let mut eta = if self.prev_norm.is_finite() && self.prev_norm > 0.0 {
             Self::GAMMA * (norm / self.prev_norm).powi(2)
         } else {
             Self::MAX
         };
         self.prev_norm = norm;
+        let safeguard = Self::GAMMA * self.prev_eta.powi(2);
+        if safeguard > 0.1 {
+            eta = eta.max(safeguard);
+        }
         let floor = if needed.is_finite() {
             eta_min.max(0.5 * needed)
         } else {
             eta_min
         };
-        eta.clamp(floor.min(Self::MAX), Self::MAX)
+        self.prev_eta = eta.clamp(floor.min(Self::MAX), Self::MAX);
+        self.prev_eta
     }
 }
 
@@ -183,17 +193,26 @@ mod tests {
         let mut f = Forcing::new();
         // No history: the loosest tolerance.
         assert_eq!(f.next(1.0, 1e-3, f64::NAN), Forcing::MAX);
-        // ‖R‖ halves: η = 0.9 · 0.25.
-        assert!((f.next(0.5, 1e-3, f64::NAN) - 0.225).abs() < 1e-15);
-        // ‖R‖ falls 10×: 0.9e-2.
-        assert!((f.next(5e-2, 1e-3, f64::NAN) - 0.009).abs() < 1e-15);
+        // ‖R‖ falls 10× after η = 0.9: 0.9 · 10⁻², but the safeguard keeps
+        // γ η_{k−1}² = 0.729.
+        assert!((f.next(0.1, 1e-3, f64::NAN) - 0.729).abs() < 1e-15);
+        // Again 10×: the safeguard 0.9 · 0.729² = 0.478 still acts.
+        let guard = 0.9 * 0.729f64.powi(2);
+        assert!((f.next(1e-2, 1e-3, f64::NAN) - guard).abs() < 1e-15);
+        // ‖R‖ halves: η = 0.9 · 0.25 = 0.225 against the safeguard 0.9 · 0.478² = 0.206.
+        assert!((f.next(5e-3, 1e-3, f64::NAN) - 0.225).abs() < 1e-15);
+        // 10× after 0.225: the safeguard (0.046) is below 0.1 and off: η = 0.009.
+        assert!((f.next(5e-4, 1e-3, f64::NAN) - 0.009).abs() < 1e-15);
         // 100×: 0.9e-4, clamped up to η_min.
-        assert_eq!(f.next(5e-4, 1e-3, f64::NAN), 1e-3);
+        assert_eq!(f.next(5e-6, 1e-3, f64::NAN), 1e-3);
         // A rising residual cannot loosen beyond the maximum.
-        assert_eq!(f.next(1.0, 1e-3, f64::NAN), Forcing::MAX);
-        // 100× again, but the stop is only 1/40 of the way down: η = 0.5/40.
-        assert!((f.next(1e-2, 1e-3, 1.0 / 40.0) - 0.0125).abs() < 1e-15);
-        // Past the stop (needed > 1): no looser than the maximum.
-        assert_eq!(f.next(1e-4, 1e-3, 3.0), Forcing::MAX);
+        assert_eq!(f.next(1e-5, 1e-3, f64::NAN), Forcing::MAX);
+        // Halving after η = 0.9 keeps the safeguard 0.729; but past the stop (needed
+        // > 1) no looser than the maximum either.
+        assert!((f.next(5e-6, 1e-3, f64::NAN) - 0.729).abs() < 1e-15);
+        assert_eq!(f.next(5e-8, 1e-3, 3.0), Forcing::MAX);
+        // 100× after 0.9, the stop 1/40 of the way down: the safeguard 0.729 wins
+        // over 0.5/40 (the needed floor is only a floor).
+        assert!((f.next(5e-10, 1e-3, 1.0 / 40.0) - 0.729).abs() < 1e-15);
     }
 }
