@@ -205,6 +205,8 @@ mod tests {
         assert!((f.next(5e-4, 1e-3, f64::NAN) - 0.009).abs() < 1e-15);
         // 100×: 0.9e-4, clamped up to η_min.
         assert_eq!(f.next(5e-6, 1e-3, f64::NAN), 1e-3);
+        // 100× again, but the stop is only 1/40 of the way down: η = 0.5/40.
+        assert!((f.next(5e-8, 1e-3, 1.0 / 40.0) - 0.0125).abs() < 1e-15);
         // A rising residual cannot loosen beyond the maximum.
         assert_eq!(f.next(1e-5, 1e-3, f64::NAN), Forcing::MAX);
         // Halving after η = 0.9 keeps the safeguard 0.729; but past the stop (needed
