@@ -50,7 +50,7 @@ pub fn flux_face_sensor(
 
 /// ω_f of face `f` from the cell values.
 #[inline]
-pub fn face_sensor(mesh: &FluidMesh, d: &Discretization, omega: &[f64], f: usize) -> f64 {
+fn face_sensor(mesh: &FluidMesh, d: &Discretization, omega: &[f64], f: usize) -> f64 {
     let o = omega[mesh.owner[f]];
     if f < d.n_internal {
         o.min(omega[mesh.neighbour[f]])

@@ -2,7 +2,7 @@
 //! λ = max(|uₙ| + c) over both sides (Rusanov, USSR Comput. Math. Math. Phys. 1 (1962)
 //! 304–320). Positivity preserving for the Euler equations under a CFL condition.
 
-use nalgebra::SMatrix;
+use nalgebra::{SMatrix, SVector};
 
 use crate::flow::gas::{Cons, Gas, Prim};
 use crate::Vec3;
@@ -24,8 +24,7 @@ pub fn rusanov(gas: &Gas, l: &Prim, r: &Prim, n: &Vec3) -> Cons {
 pub fn rusanov_jacobians(gas: &Gas, l: &Prim, r: &Prim, n: &Vec3) -> [SMatrix<f64, 5, 5>; 2] {
     let (sl, sr) = (gas.max_wave_speed(l, n), gas.max_wave_speed(r, n));
     let lam = sl.max(sr);
-    let jump = nalgebra::SVector::<f64, 5>::from(gas.to_cons(r))
-        - nalgebra::SVector::<f64, 5>::from(gas.to_cons(l));
+    let jump = SVector::<f64, 5>::from(gas.to_cons(r)) - SVector::<f64, 5>::from(gas.to_cons(l));
     let identity = SMatrix::<f64, 5, 5>::identity() * (0.5 * lam);
     let mut jl = gas.normal_flux_jacobian(l, n) * 0.5 + identity;
     let mut jr = gas.normal_flux_jacobian(r, n) * 0.5 - identity;
