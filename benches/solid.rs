@@ -69,9 +69,9 @@ fn bench(c: &mut Criterion) {
     });
     drop(factor);
     g.bench_function("mixed_factorization", |b| {
-        b.iter(|| MixedSolver::new(&model, &kc).expect("mixed").nnz())
+        b.iter(|| MixedSolver::new(&model, kc.clone()).expect("mixed").nnz())
     });
-    let mixed = MixedSolver::new(&model, &kc).expect("mixed");
+    let mixed = MixedSolver::new(&model, kc.clone()).expect("mixed");
     g.bench_function("mixed_static_solve", |b| {
         b.iter(|| {
             model

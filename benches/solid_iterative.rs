@@ -30,12 +30,13 @@ fn bench(c: &mut Criterion) {
     g.sample_size(10);
     g.bench_function("amg_setup", |b| {
         b.iter(|| {
-            IterativeSolver::new(&model, &kc, &support, Default::default())
+            IterativeSolver::new(&model, kc.clone(), &support, Default::default())
                 .expect("amg")
                 .bytes()
         })
     });
-    let solver = IterativeSolver::new(&model, &kc, &support, Default::default()).expect("amg");
+    let solver =
+        IterativeSolver::new(&model, kc.clone(), &support, Default::default()).expect("amg");
     g.bench_function("static_solve", |b| {
         b.iter(|| {
             model

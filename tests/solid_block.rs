@@ -34,7 +34,8 @@ fn adjacency(mesh: &aerorod::mesh::SolidMesh) -> (Vec<usize>, Vec<usize>) {
 fn ordering_is_a_node_permutation_ending_with_a_cross_section() {
     let (_, mesh, _) = setup("coarse");
     let (ptr, nbr) = adjacency(&mesh);
-    let (fwd, inv) = nested_dissection(&ptr, &nbr, &mesh.nodes).unwrap();
+    let d = nested_dissection(&ptr, &nbr, &mesh.nodes).unwrap();
+    let (fwd, inv) = (&d.fwd, &d.inv);
     assert_eq!(fwd.len(), mesh.dofs());
     for (new, &old) in fwd.iter().enumerate() {
         assert_eq!(inv[old], new);
@@ -56,6 +57,8 @@ fn ordering_is_a_node_permutation_ending_with_a_cross_section() {
         x_last * 1e3
     );
     assert!(section > 1);
+    assert_eq!(d.interiors.len(), 2, "the two sides of the top-level cut");
+    assert_eq!(d.separator(), 3 * section, "the top-level separator");
     assert!(tail.iter().all(|&x| (x - x_last).abs() < 1e-12));
     let length = mesh.nodes.iter().map(|p| p.x).fold(0.0, f64::max);
     assert!((x_last - 0.5 * length).abs() < 0.1 * length, "a median cut");

@@ -39,8 +39,8 @@ fn iterative_static_matches_direct() {
     {
         let c = Constraint::for_support(&mesh, support).unwrap();
         let kc = model.constrained_stiffness(&c).unwrap();
-        let direct = StiffnessSolver::new(&model, &kc, &c, SolverKind::Direct).unwrap();
-        let iterative = StiffnessSolver::new(&model, &kc, &c, kind).unwrap();
+        let direct = StiffnessSolver::new(&model, kc.clone(), &c, SolverKind::Direct).unwrap();
+        let iterative = StiffnessSolver::new(&model, kc.clone(), &c, kind).unwrap();
         assert_eq!(iterative.kind(), kind);
         let a = model.solve_static(&c, &kc, &direct, &f).unwrap();
         let b = model.solve_static(&c, &kc, &iterative, &f).unwrap();
@@ -87,8 +87,8 @@ fn frequencies_match_direct(
 ) -> ModalSolution {
     let c = Constraint::for_support(model.mesh, support).unwrap();
     let kc = model.constrained_stiffness(&c).unwrap();
-    let direct = StiffnessSolver::new(model, &kc, &c, SolverKind::Direct).unwrap();
-    let other = StiffnessSolver::new(model, &kc, &c, kind).unwrap();
+    let direct = StiffnessSolver::new(model, kc.clone(), &c, SolverKind::Direct).unwrap();
+    let other = StiffnessSolver::new(model, kc.clone(), &c, kind).unwrap();
     let a = model.modes(&c, &kc, &direct, 6).unwrap();
     let b = model.modes(&c, &kc, &other, 6).unwrap();
     assert_eq!(b.frequencies_hz.len(), 6);
@@ -127,7 +127,7 @@ fn mixed_breakdown_on_a_wire_names_the_direct_solver() {
     let model = SolidModel::assemble(&mesh, mat).unwrap();
     let support = Constraint::for_support(&mesh, SolidSupport::ClampedFree).unwrap();
     let kc = model.constrained_stiffness(&support).unwrap();
-    let message = match MixedSolver::new(&model, &kc) {
+    let message = match MixedSolver::new(&model, kc.clone()) {
         Ok(_) => panic!("the single-precision factor of the wire no longer breaks down"),
         Err(e) => e.to_string(),
     };
@@ -148,7 +148,7 @@ fn amg_near_null_space_reproduces_rigid_body_modes() {
     let model = SolidModel::assemble(&mesh, mat).unwrap();
     let c = Constraint::for_support(&mesh, SolidSupport::ClampedClamped).unwrap();
     let kc = model.constrained_stiffness(&c).unwrap();
-    let solver = IterativeSolver::new(&model, &kc, &c, Default::default()).unwrap();
+    let solver = IterativeSolver::new(&model, kc.clone(), &c, Default::default()).unwrap();
     let amg = solver.amg();
     let (p, bc) = (
         amg.prolongator(0).unwrap(),

@@ -217,7 +217,7 @@ fn modal_cg(setup: &StructureSetup, a: &SolidAnalysis) -> (usize, usize) {
 /// the static solve and of the modal analysis's solves, and the AMG level sizes.
 fn solver_summary(setup: &StructureSetup, a: &SolidAnalysis) -> serde_json::Value {
     match &setup.solver {
-        StiffnessSolver::Direct(f) => json!({
+        StiffnessSolver::Direct { factor: f, .. } => json!({
             "kind": "direct",
             "factor_entries": f.nnz(),
             "lanczos_basis": a.modal.basis,
@@ -255,7 +255,7 @@ fn solver_line(setup: &StructureSetup, a: &SolidAnalysis) -> String {
     let first = a.static_iterations.unwrap_or(0);
     let (solves, iterations) = modal_cg(setup, a);
     match &setup.solver {
-        StiffnessSolver::Direct(f) => format!(
+        StiffnessSolver::Direct { factor: f, .. } => format!(
             "direct (Cholesky, {:.1} M factor entries; Lanczos basis {basis})",
             f.nnz() as f64 / 1e6
         ),

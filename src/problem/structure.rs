@@ -64,10 +64,8 @@ pub struct StructureSetup<'m> {
     pub model: SolidModel<'m>,
     pub support: SolidSupport,
     pub constraint: Constraint,
-    /// Constrained stiffness values (pattern order).
-    pub stiffness: Vec<f64>,
     /// The Cholesky factor or the AMG hierarchy of the constrained stiffness
-    /// (`[solid] solver`).
+    /// (`[solid] solver`), and those stiffness values.
     pub solver: StiffnessSolver,
     pub timing: StructureTiming,
     bins: usize,
@@ -84,12 +82,11 @@ impl<'m> StructureSetup<'m> {
         let support = case.spec.solid.support;
         let constraint = Constraint::for_support(mesh, support)?;
         let stiffness = model.constrained_stiffness(&constraint)?;
-        let solver = StiffnessSolver::new(&model, &stiffness, &constraint, case.spec.solid.solver)?;
+        let solver = StiffnessSolver::new(&model, stiffness, &constraint, case.spec.solid.solver)?;
         Ok(Self {
             model,
             support,
             constraint,
-            stiffness,
             solver,
             timing: StructureTiming {
                 assembly,
@@ -123,15 +120,18 @@ impl<'m> StructureSetup<'m> {
     pub fn solve(&self, f: &[f64]) -> Result<StaticSolution, ProblemError> {
         Ok(self
             .model
-            .solve_static(&self.constraint, &self.stiffness, &self.solver, f)?)
+            .solve_static(&self.constraint, self.solver.stiffness(), &self.solver, f)?)
     }
 
     /// The lowest `modes` elastic modes (shift-invert Lanczos on the Cholesky
     /// factor or on the AMG-preconditioned CG).
     pub fn modes(&self, modes: usize) -> Result<ModalSolution, ProblemError> {
-        Ok(self
-            .model
-            .modes(&self.constraint, &self.stiffness, &self.solver, modes)?)
+        Ok(self.model.modes(
+            &self.constraint,
+            self.solver.stiffness(),
+            &self.solver,
+            modes,
+        )?)
     }
 
     /// Nodal stresses of `u`, their von Mises peak and the stress summary
@@ -168,7 +168,7 @@ impl<'m> StructureSetup<'m> {
         Structure {
             model: &self.model,
             constraint: &self.constraint,
-            stiffness: &self.stiffness,
+            stiffness: self.solver.stiffness(),
             solver: &self.solver,
             max_deflection,
         }

@@ -9,17 +9,11 @@
 
 use std::sync::{Arc, OnceLock};
 
-use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::perm::PermRef;
-use faer::sparse::linalg::cholesky::{
-    factorize_symbolic_cholesky, LltRef, SymbolicCholesky, SymmetricOrdering,
-};
-use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
-use faer::traits::RealField;
-use faer::{Conj, MatMut, Par, Side};
+use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat};
 use rayon::prelude::*;
 
 use super::element::{element_matrices, ElementMatrices};
+use super::factor::{SparseLlt, SymbolicFactor};
 use super::material::Isotropic;
 use super::ordering::nested_dissection;
 use super::SolidError;
@@ -115,7 +109,7 @@ pub struct SolidModel<'m> {
     pub k: Vec<f64>,
     /// M values in pattern order, kg.
     pub m: Vec<f64>,
-    chol: OnceLock<Arc<SymbolicCholesky<usize>>>,
+    chol: OnceLock<Arc<SymbolicFactor>>,
 }
 
 impl<'m> SolidModel<'m> {
@@ -271,24 +265,18 @@ impl<'m> SolidModel<'m> {
         out
     }
 
-    /// The symbolic Cholesky of the pattern (nested-dissection ordering, elimination
-    /// tree, supernodes), computed on the first call and then reused.
-    pub fn symbolic_cholesky(&self) -> Result<Arc<SymbolicCholesky<usize>>, SolidError> {
+    /// The symbolic Cholesky of the pattern (nested-dissection ordering, the two
+    /// sides of its top-level cut, elimination trees, supernodes), computed on the
+    /// first call and then reused.
+    pub fn symbolic_cholesky(&self) -> Result<Arc<SymbolicFactor>, SolidError> {
         if let Some(s) = self.chol.get() {
             return Ok(s.clone());
         }
         // Nested dissection of the node graph (approximate minimum degree, faer's
         // default, filled 2-4x more on the medium and fine rod meshes).
-        let (fwd, inv) =
+        let dissection =
             nested_dissection(&self.pattern.nbr_ptr, &self.pattern.nbr, &self.mesh.nodes)?;
-        let perm = PermRef::new_checked(&fwd, &inv, self.dofs());
-        let sym = factorize_symbolic_cholesky(
-            self.pattern.symbolic.as_ref(),
-            Side::Lower,
-            SymmetricOrdering::Custom(perm),
-            Default::default(),
-        )
-        .map_err(|e| SolidError::Sparse(format!("{e:?}")))?;
+        let sym = SymbolicFactor::new(self.pattern.symbolic.as_ref(), &dissection)?;
         Ok(self.chol.get_or_init(|| Arc::new(sym)).clone())
     }
 
@@ -299,9 +287,7 @@ impl<'m> SolidModel<'m> {
 
     /// Numeric Cholesky L Lᵀ of a matrix with this pattern (values in pattern order).
     pub fn factor(&self, values: &[f64]) -> Result<Factor, SolidError> {
-        let symbolic = self.symbolic_cholesky()?;
-        let l = numeric_llt(&symbolic, self.pattern.symbolic.as_ref(), values)?;
-        Ok(Factor { symbolic, l })
+        self.symbolic_cholesky()?.factor(values)
     }
 
     /// The Cholesky factor in single precision of S A S, S = diag(A)^(−1/2), for a
@@ -339,7 +325,7 @@ impl<'m> SolidModel<'m> {
         // positive, and `direct` is what to try): a non-positive pivot here is the
         // rounding of single precision, first met on a 0.1 mm × 98 mm clamped–free
         // wire, which `direct` solves.
-        let l = numeric_llt(&symbolic, self.pattern.symbolic.as_ref(), &scaled).map_err(|e| {
+        let factor = symbolic.factor(&scaled).map_err(|e| {
             let SolidError::NotPositiveDefinite(pivot) = e else {
                 return e;
             };
@@ -349,78 +335,12 @@ impl<'m> SolidModel<'m> {
                  rod?); use `[solid] solver = \"direct\"`"
             ))
         })?;
-        Ok(SingleFactor {
-            factor: SparseLlt { symbolic, l },
-            scale,
-        })
+        Ok(SingleFactor { factor, scale })
     }
-}
-
-/// The numeric factor of `values` on the pattern `pattern` with `symbolic`'s
-/// ordering and supernodes, in the precision of `T`.
-fn numeric_llt<T: RealField + Copy>(
-    symbolic: &SymbolicCholesky<usize>,
-    pattern: SymbolicSparseColMatRef<'_, usize>,
-    values: &[T],
-) -> Result<Vec<T>, SolidError> {
-    let par = faer::get_global_parallelism();
-    let mut l = vec![T::zero_impl(); symbolic.len_val()];
-    let mut buf =
-        MemBuffer::try_new(symbolic.factorize_numeric_llt_scratch::<T>(par, Default::default()))
-            .map_err(|e| {
-                SolidError::Sparse(format!("out of memory for the factorization: {e:?}"))
-            })?;
-    symbolic
-        .factorize_numeric_llt::<T>(
-            &mut l,
-            SparseColMatRef::new(pattern, values),
-            Side::Lower,
-            Default::default(),
-            par,
-            MemStack::new(&mut buf),
-            Default::default(),
-        )
-        .map_err(|e| SolidError::NotPositiveDefinite(format!("{e:?}")))?;
-    Ok(l)
-}
-
-/// A numeric sparse Cholesky factor L Lᵀ in the precision of `T` (shares the
-/// symbolic part).
-#[derive(Debug, Clone)]
-pub struct SparseLlt<T> {
-    symbolic: Arc<SymbolicCholesky<usize>>,
-    l: Vec<T>,
 }
 
 /// The double-precision factor of [`SolidModel::factor`].
 pub type Factor = SparseLlt<f64>;
-
-impl<T: RealField + Copy> SparseLlt<T> {
-    /// Overwrites `rhs` with A⁻¹ rhs, `rhs` a column-major block of
-    /// `rhs.len() / n` right-hand sides: the supernodal triangular solves then
-    /// read L once for the whole block (dense level-3 kernels on each supernode).
-    /// Sequential: the 41 k supernodes of the fine preset are too small for the
-    /// threads' synchronisation (on the shared 2 cores a 12-column solve took 3.1 s
-    /// of CPU sequentially and 8.0 s on two threads).
-    pub fn solve_in_place(&self, rhs: &mut [T]) {
-        let n = self.symbolic.nrows();
-        assert_eq!(rhs.len() % n.max(1), 0, "a block of whole columns");
-        let k = rhs.len() / n.max(1);
-        let par = Par::Seq;
-        let mut buf = MemBuffer::new(self.symbolic.solve_in_place_scratch::<T>(k, par));
-        LltRef::new(&self.symbolic, &self.l).solve_in_place_with_conj(
-            Conj::No,
-            MatMut::from_column_major_slice_mut(rhs, n, k),
-            par,
-            MemStack::new(&mut buf),
-        );
-    }
-
-    /// Number of stored values of L.
-    pub fn nnz(&self) -> usize {
-        self.l.len()
-    }
-}
 
 /// The single-precision Cholesky factor of S A S ([`SolidModel::factor_single`]):
 /// applies z = S (L Lᵀ)⁻¹ S r ≈ A⁻¹ r, the rounding of single precision (≈ 6·10⁻⁸

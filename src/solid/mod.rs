@@ -6,6 +6,7 @@
 
 pub mod assembly;
 pub mod element;
+pub mod factor;
 pub mod loads;
 pub mod lobpcg;
 pub mod material;

@@ -71,8 +71,9 @@ impl Graph {
         options
     }
 
-    /// The size of METIS's balanced vertex separator.
-    fn metis_separator(&mut self) -> Result<usize, SolidError> {
+    /// METIS's balanced vertex separator: per local node 0 or 1 (its side) or 2
+    /// (the separator).
+    fn metis_separator(&mut self) -> Result<Vec<metis::idx_t>, SolidError> {
         let mut nvtxs = self.nodes() as metis::idx_t;
         let mut part = vec![0 as metis::idx_t; self.nodes()];
         let mut sepsize: metis::idx_t = 0;
@@ -91,7 +92,7 @@ impl Graph {
             )
         };
         check(status, "vertex separator")?;
-        Ok(sepsize as usize)
+        Ok(part)
     }
 
     /// METIS nested dissection: the local node indices in elimination order.
@@ -129,8 +130,8 @@ fn check(status: std::os::raw::c_int, what: &str) -> Result<(), SolidError> {
     }
 }
 
-/// A plane cut of a piece: the two sides and the separator between them.
-struct PlaneCut {
+/// A cut of a piece: the two sides and the separator between them.
+struct Cut {
     left: Vec<usize>,
     right: Vec<usize>,
     separator: Vec<usize>,
@@ -145,7 +146,7 @@ fn plane_cut(
     coords: &[Vec3],
     nodes: &[usize],
     side: &mut [u8],
-) -> Option<PlaneCut> {
+) -> Option<Cut> {
     let (lo, hi) = nodes.iter().fold(
         (Vec3::repeat(f64::INFINITY), Vec3::repeat(f64::NEG_INFINITY)),
         |(lo, hi), &i| (lo.inf(&coords[i]), hi.sup(&coords[i])),
@@ -186,65 +187,168 @@ fn plane_cut(
     for &i in nodes {
         side[i] = 0;
     }
-    (!left.is_empty() && !right.is_empty()).then_some(PlaneCut {
+    (!left.is_empty() && !right.is_empty()).then_some(Cut {
         left,
         right,
         separator,
     })
 }
 
-/// Appends the elimination order of the piece `nodes` to `order` (the separator
-/// last, after both sides).
-fn dissect(
+impl Cut {
+    /// The cut of METIS's vertex separator `part` of the piece `nodes`; None when
+    /// a side is empty.
+    fn from_metis(nodes: &[usize], part: &[metis::idx_t]) -> Option<Self> {
+        let side = |s: metis::idx_t| -> Vec<usize> {
+            nodes
+                .iter()
+                .zip(part)
+                .filter(|&(_, &p)| p == s)
+                .map(|(&g, _)| g)
+                .collect()
+        };
+        let (left, right, separator) = (side(0), side(1), side(2));
+        (!left.is_empty() && !right.is_empty()).then_some(Self {
+            left,
+            right,
+            separator,
+        })
+    }
+}
+
+/// The smaller of the median-plane cut and METIS's vertex separator of the piece
+/// `nodes` (its induced `graph`), and whether it is the plane's; None for a piece
+/// below [`MIN_PLANE_PIECE`] nodes or one neither can cut.
+fn smaller_cut(
     nbr_ptr: &[usize],
     nbr: &[usize],
     coords: &[Vec3],
-    nodes: Vec<usize>,
-    work: &mut (Vec<usize>, Vec<u8>),
-    order: &mut Vec<usize>,
-) -> Result<(), SolidError> {
-    let (local, side) = work;
-    for (l, &g) in nodes.iter().enumerate() {
-        local[g] = l;
+    nodes: &[usize],
+    graph: &mut Graph,
+    side: &mut [u8],
+) -> Result<Option<(Cut, bool)>, SolidError> {
+    if nodes.len() < MIN_PLANE_PIECE {
+        return Ok(None);
     }
-    let mut graph = Graph::induced(nbr_ptr, nbr, &nodes, local)?;
-    for &g in &nodes {
-        local[g] = usize::MAX;
-    }
-    if nodes.len() >= MIN_PLANE_PIECE {
-        if let Some(cut) = plane_cut(nbr_ptr, nbr, coords, &nodes, side) {
-            if cut.separator.len() < graph.metis_separator()? {
-                drop(graph);
-                dissect(nbr_ptr, nbr, coords, cut.left, work, order)?;
-                dissect(nbr_ptr, nbr, coords, cut.right, work, order)?;
-                order.extend(cut.separator);
-                return Ok(());
-            }
-        }
-    }
-    order.extend(graph.metis_order()?.into_iter().map(|l| nodes[l]));
-    Ok(())
+    let metis = Cut::from_metis(nodes, &graph.metis_separator()?);
+    let plane = plane_cut(nbr_ptr, nbr, coords, nodes, side);
+    Ok(match (plane, metis) {
+        (Some(p), Some(m)) if m.separator.len() <= p.separator.len() => Some((m, false)),
+        (Some(p), _) => Some((p, true)),
+        (None, m) => m.map(|m| (m, false)),
+    })
 }
 
-/// The permutation (forward: new → old DOF, inverse: old → new) of a matrix with
-/// 3 DOFs per node, node coordinates `coords` and node adjacency
-/// `nbr[nbr_ptr[i]..nbr_ptr[i + 1]]` (which may include i itself).
+/// The node-adjacency graph of the mesh and the scratch of the recursion.
+struct Dissector<'a> {
+    nbr_ptr: &'a [usize],
+    nbr: &'a [usize],
+    coords: &'a [Vec3],
+    /// Local index of a global node in the current piece (usize::MAX outside).
+    local: Vec<usize>,
+    /// Side of a node in a plane trial (0 outside).
+    side: Vec<u8>,
+}
+
+impl Dissector<'_> {
+    fn graph(&mut self, nodes: &[usize]) -> Result<Graph, SolidError> {
+        for (l, &g) in nodes.iter().enumerate() {
+            self.local[g] = l;
+        }
+        let graph = Graph::induced(self.nbr_ptr, self.nbr, nodes, &self.local);
+        for &g in nodes {
+            self.local[g] = usize::MAX;
+        }
+        graph
+    }
+
+    fn cut(
+        &mut self,
+        nodes: &[usize],
+        graph: &mut Graph,
+    ) -> Result<Option<(Cut, bool)>, SolidError> {
+        smaller_cut(
+            self.nbr_ptr,
+            self.nbr,
+            self.coords,
+            nodes,
+            graph,
+            &mut self.side,
+        )
+    }
+
+    /// Appends the elimination order of the piece `nodes` to `order` (the
+    /// separator last, after both sides): plane cuts while a plane is the smaller
+    /// separator, then `METIS_NodeND`.
+    fn dissect(&mut self, nodes: Vec<usize>, order: &mut Vec<usize>) -> Result<(), SolidError> {
+        let mut graph = self.graph(&nodes)?;
+        if let Some((cut, true)) = self.cut(&nodes, &mut graph)? {
+            drop(graph);
+            self.dissect(cut.left, order)?;
+            self.dissect(cut.right, order)?;
+            order.extend(cut.separator);
+            return Ok(());
+        }
+        order.extend(graph.metis_order()?.into_iter().map(|l| nodes[l]));
+        Ok(())
+    }
+}
+
+/// A fill-reducing DOF permutation and the block structure of its top level.
+#[derive(Debug, Clone)]
+pub struct Dissection {
+    /// New → old DOF.
+    pub fwd: Vec<usize>,
+    /// Old → new DOF.
+    pub inv: Vec<usize>,
+    /// DOF counts of the independent leading blocks: the two sides of the top-level
+    /// cut, or the whole matrix (one block) for a mesh too small to cut. The DOFs
+    /// after them are the top-level separator, coupled to both.
+    pub interiors: Vec<usize>,
+}
+
+impl Dissection {
+    /// Number of DOFs of the top-level separator.
+    pub fn separator(&self) -> usize {
+        self.fwd.len() - self.interiors.iter().sum::<usize>()
+    }
+}
+
+/// The nested-dissection permutation of a matrix with 3 DOFs per node, node
+/// coordinates `coords` and node adjacency `nbr[nbr_ptr[i]..nbr_ptr[i + 1]]` (which
+/// may include i itself). The top level is always cut when the mesh is large
+/// enough (by the smaller of the plane and METIS separators), so that the two
+/// sides can be factorised independently (src/solid/factor.rs).
 pub fn nested_dissection(
     nbr_ptr: &[usize],
     nbr: &[usize],
     coords: &[Vec3],
-) -> Result<(Vec<usize>, Vec<usize>), SolidError> {
+) -> Result<Dissection, SolidError> {
     let n = nbr_ptr.len() - 1;
-    let mut order = Vec::with_capacity(n);
-    let mut work = (vec![usize::MAX; n], vec![0u8; n]);
-    dissect(
+    let mut d = Dissector {
         nbr_ptr,
         nbr,
         coords,
-        (0..n).collect(),
-        &mut work,
-        &mut order,
-    )?;
+        local: vec![usize::MAX; n],
+        side: vec![0u8; n],
+    };
+    let all: Vec<usize> = (0..n).collect();
+    let mut graph = d.graph(&all)?;
+    let mut order = Vec::with_capacity(n);
+    let interiors = match d.cut(&all, &mut graph)? {
+        Some((cut, _)) => {
+            drop(graph);
+            d.dissect(cut.left, &mut order)?;
+            let left = order.len();
+            d.dissect(cut.right, &mut order)?;
+            let right = order.len() - left;
+            order.extend(cut.separator);
+            vec![3 * left, 3 * right]
+        }
+        None => {
+            order.extend(graph.metis_order()?);
+            vec![3 * n]
+        }
+    };
     let fwd: Vec<usize> = order
         .iter()
         .flat_map(|&p| (0..3).map(move |c| 3 * p + c))
@@ -253,5 +357,9 @@ pub fn nested_dissection(
     for (new, &old) in fwd.iter().enumerate() {
         inv[old] = new;
     }
-    Ok((fwd, inv))
+    Ok(Dissection {
+        fwd,
+        inv,
+        interiors,
+    })
 }

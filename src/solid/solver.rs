@@ -162,7 +162,7 @@ impl IterativeSolver {
     /// centroid, zero at the fixed DOFs.
     pub fn new(
         model: &SolidModel<'_>,
-        kc: &[f64],
+        kc: Vec<f64>,
         c: &Constraint,
         opts: IterativeOptions,
     ) -> Result<Self, SolidError> {
@@ -294,10 +294,11 @@ impl MixedSolver {
     pub const TOL: f64 = 1e-10;
     const MAX_ITERATIONS: usize = 500;
 
-    pub fn new(model: &SolidModel<'_>, kc: &[f64]) -> Result<Self, SolidError> {
+    /// Factorises `kc` (K_c in pattern order, held as the CG operator).
+    pub fn new(model: &SolidModel<'_>, kc: Vec<f64>) -> Result<Self, SolidError> {
         model.prepare_symbolic()?;
         Ok(Self {
-            factor: model.factor_single(kc)?,
+            factor: model.factor_single(&kc)?,
             a: csr(model, kc),
             cg: CgCounters::default(),
         })
@@ -322,20 +323,22 @@ impl KcSolver for MixedSolver {
 
 /// The symmetric matrix of values `v` in pattern order as CSR (row i of a
 /// symmetric matrix is its column i, rows sorted within each column).
-fn csr(model: &SolidModel<'_>, v: &[f64]) -> CsrMatrix {
+fn csr(model: &SolidModel<'_>, v: Vec<f64>) -> CsrMatrix {
     let s = model.pattern.symbolic();
     CsrMatrix {
         nrows: s.nrows(),
         ncols: s.ncols(),
         row_ptr: s.col_ptr().to_vec(),
         col: s.row_idx().iter().map(|&r| r as u32).collect(),
-        val: v.to_vec(),
+        val: v,
     }
 }
 
-/// The solver of a structure: the Cholesky factor or the AMG-preconditioned CG.
+/// The solver of a structure: the Cholesky factor or the AMG-preconditioned CG,
+/// each holding the constrained stiffness K_c it solves (one copy: the CG
+/// solvers' operator is it).
 pub enum StiffnessSolver {
-    Direct(Factor),
+    Direct { factor: Factor, stiffness: Vec<f64> },
     Iterative(IterativeSolver),
     Mixed(MixedSolver),
 }
@@ -344,7 +347,7 @@ impl StiffnessSolver {
     /// Builds the `kind` solver (resolved for `auto`) of `kc` under `c`.
     pub fn new(
         model: &SolidModel<'_>,
-        kc: &[f64],
+        kc: Vec<f64>,
         c: &Constraint,
         kind: SolverKind,
     ) -> Result<Self, SolidError> {
@@ -358,7 +361,10 @@ impl StiffnessSolver {
             SolverKind::Mixed => Ok(Self::Mixed(MixedSolver::new(model, kc)?)),
             _ => {
                 model.prepare_symbolic()?;
-                Ok(Self::Direct(model.factor(kc)?))
+                Ok(Self::Direct {
+                    factor: model.factor(&kc)?,
+                    stiffness: kc,
+                })
             }
         }
     }
@@ -366,16 +372,25 @@ impl StiffnessSolver {
     /// The CG solves so far; None for the direct solver.
     pub fn cg_counts(&self) -> Option<CgCounts> {
         match self {
-            Self::Direct(_) => None,
+            Self::Direct { .. } => None,
             Self::Iterative(s) => Some(s.cg.counts()),
             Self::Mixed(s) => Some(s.cg.counts()),
+        }
+    }
+
+    /// The constrained stiffness K_c (pattern order) this solver solves.
+    pub fn stiffness(&self) -> &[f64] {
+        match self {
+            Self::Direct { stiffness, .. } => stiffness,
+            Self::Iterative(s) => &s.a.val,
+            Self::Mixed(s) => &s.a.val,
         }
     }
 
     /// `direct`, `iterative` or `mixed`.
     pub fn kind(&self) -> SolverKind {
         match self {
-            Self::Direct(_) => SolverKind::Direct,
+            Self::Direct { .. } => SolverKind::Direct,
             Self::Iterative(_) => SolverKind::Iterative,
             Self::Mixed(_) => SolverKind::Mixed,
         }
@@ -385,7 +400,7 @@ impl StiffnessSolver {
 impl KcSolver for StiffnessSolver {
     fn solve(&self, rhs: &mut [f64]) -> Result<(), SolidError> {
         match self {
-            Self::Direct(f) => f.solve(rhs),
+            Self::Direct { factor, .. } => factor.solve(rhs),
             Self::Iterative(s) => s.solve(rhs),
             Self::Mixed(s) => s.solve(rhs),
         }
