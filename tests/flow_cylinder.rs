@@ -22,16 +22,21 @@ struct Cylinder {
     converged: bool,
 }
 
-/// How a cylinder test marches: the scheme and the residual drop to reach.
+/// How a cylinder test marches: the scheme, the residual drop to reach, the
+/// iteration budget and the limiter's iteration freeze (`limiter_freeze`).
 struct March {
     time_scheme: TimeScheme,
     residual_drop: f64,
+    max_iterations: usize,
+    limiter_freeze: usize,
 }
 
 /// Newton–Krylov to machine precision (the default flux).
 const NEWTON: March = March {
     time_scheme: TimeScheme::Newton,
     residual_drop: 1e-10,
+    max_iterations: 800,
+    limiter_freeze: 100,
 };
 
 /// Defect-correction GMRES (first-order Jacobian, LU-SGS preconditioner) to 1e-10:
@@ -40,7 +45,24 @@ const NEWTON: March = March {
 const GMRES_TIGHT: March = March {
     time_scheme: TimeScheme::Gmres,
     residual_drop: 1e-10,
+    max_iterations: 800,
+    limiter_freeze: 100,
 };
+
+/// A march for the fluxes with the anti-diffusion control (HLLC, AUSM+-up): to
+/// 1e-10 with the limiter, and with it the shock sensor, frozen only once the
+/// residual has stalled below 1e-4 (`limiter_freeze = 0`). Frozen by the iteration
+/// rule, 100 second-order iterations in, while the bow shock still moves, the sensor
+/// leaves plain HLLC where the shock arrives later: with LU-SGS, HLLC then froze into
+/// a state with near-vacuum cells at 0.74 (measured, docs/flow.md).
+const fn controlled(time_scheme: TimeScheme, max_iterations: usize) -> March {
+    March {
+        time_scheme,
+        residual_drop: 1e-10,
+        max_iterations,
+        limiter_freeze: 0,
+    }
+}
 
 fn cylinder(flux: FluxScheme, march: March) -> Cylinder {
     let radius = 0.002; // m (the rod's mean radius)
@@ -58,7 +80,8 @@ fn cylinder(flux: FluxScheme, march: March) -> Cylinder {
         residual_drop: march.residual_drop,
         limiter_k: 1.0,
         limiter_length: radius,
-        max_iterations: 800,
+        max_iterations: march.max_iterations,
+        limiter_freeze: march.limiter_freeze,
         cd_tolerance: 0.0,
         ..Default::default()
     };
@@ -199,15 +222,23 @@ fn slau2_cylinder_is_carbuncle_free() {
 }
 
 /// HLLC with its anti-diffusion control (blended towards HLL where the pressure
-/// sensor sees a shock). Its stagnation Cp is 1.4 % *above* pitot on this grid
-/// (1.8364), an error of the size of SLAU2's 1.2 % below; 2 % is asked, as of SLAU2.
-/// To 1e-6 only: below it HLLC holds 1e-6 … 3e-5 for thousands of iterations, the
-/// residual in a few cells of the rear recompression near the axis.
+/// sensor sees a shock), LU-SGS at CFL 50 to 1e-10 (3 752 iterations, measured; Newton
+/// and `gmres` do not get there on this slab, docs/flow.md). Its stagnation Cp is
+/// 1.5 % *above* pitot on this grid (1.8389), an error of the size of SLAU2's 1.2 %
+/// below; 2 % is asked, as of SLAU2.
 #[test]
 fn hllc_cylinder_is_carbuncle_free() {
-    let loose = March {
-        time_scheme: TimeScheme::Gmres,
-        residual_drop: 1e-6,
-    };
-    assert_cylinder(FluxScheme::Hllc, loose, 0.02);
+    assert_cylinder(FluxScheme::Hllc, controlled(TimeScheme::LuSgs, 5000), 0.02);
+}
+
+/// AUSM+-up with the same control, `gmres` to 1e-10 (883 iterations, measured; with
+/// LU-SGS it held 3e-4 after 5 000). Its stagnation Cp is 0.2 % above pitot (1.8156);
+/// 2 % is asked, as of the other non-default fluxes.
+#[test]
+fn ausm_plus_up_cylinder_is_carbuncle_free() {
+    assert_cylinder(
+        FluxScheme::AusmPlusUp,
+        controlled(TimeScheme::Gmres, 1500),
+        0.02,
+    );
 }
