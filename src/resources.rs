@@ -12,12 +12,12 @@
 //!   = 2.9 GB at 1.94 M cells → 1.5 kB per cell (it was 3.1 kB per cell with the
 //!   fluid mesh counted a second time, which refused the fine paper run on a
 //!   24 GiB machine: estimated 24.2 GB, measured 16.6 GB);
-//! * solid (`aerorod solid`: assembly, nested-dissection Cholesky, Lanczos):
-//!   1.72 GB at 132 k DOFs and 8.05 GB at 436 k DOFs → 1.72 GB · (n / 132 k)^1.30
-//!   (the factor fills super-linearly);
-//! * solid with `[solid] solver = "mixed"` (the factor in single precision, a CSR
-//!   copy of K_c for the CG products): 1.31 GB at 132 k DOFs and 5.36 GB at 436 k
-//!   against 1.71 and 7.80 GB direct, measured back to back →
+//! * solid (`aerorod solid`: assembly, nested-dissection Cholesky by halves,
+//!   Lanczos): 1.84 GB at 132 k DOFs and 8.18 GB at 436 k DOFs →
+//!   1.84 GB · (n / 132 k)^1.25 (the factor fills super-linearly);
+//! * solid with `[solid] solver = "mixed"` (the factor in single precision, K_c
+//!   as the CG operator, LOBPCG blocks): 1.44 GB at 132 k DOFs and 5.73 GB at
+//!   436 k against 1.84 and 8.18 GB direct, measured the same day →
 //!   [`SOLID_MIXED_FRACTION`] of the direct estimate;
 //! * solid with `[solid] solver = "iterative"` (CSR stiffness, elasticity AMG,
 //!   LOBPCG block): O(nnz) = O(n), [`SOLID_ITERATIVE_BYTES_PER_DOF`] per DOF.
@@ -63,7 +63,7 @@ pub fn available_memory_bytes() -> Option<u64> {
 /// Mesh motion in a coupled run, bytes per fluid cell (see the module doc).
 pub const MOTION_BYTES_PER_CELL: f64 = 1.5e3;
 /// Solid peak at the reference size, bytes, and the growth exponent.
-const SOLID_REFERENCE: (f64, f64, f64) = (132_435.0, 1.72e9, 1.30);
+const SOLID_REFERENCE: (f64, f64, f64) = (132_435.0, 1.84e9, 1.25);
 
 /// Solid peak with the iterative solver, bytes per DOF: 6.24 GB measured on the
 /// fine rod preset (436 k DOFs, static solve; ≈ 100 stiffness entries a DOF held
@@ -102,8 +102,8 @@ pub fn estimate_solid_bytes(dofs: usize) -> f64 {
 }
 
 /// Peak memory of the `mixed` solid solver over the `direct` one (the larger of
-/// the two measured ratios, 0.77 and 0.69; see the module doc).
-pub const SOLID_MIXED_FRACTION: f64 = 0.77;
+/// the two measured ratios, 0.78 and 0.70; see the module doc).
+pub const SOLID_MIXED_FRACTION: f64 = 0.78;
 
 /// Peak memory of the solid model with the `mixed` solver, bytes.
 pub fn estimate_solid_mixed_bytes(dofs: usize) -> f64 {

@@ -130,8 +130,8 @@ mod tests {
     }
 
     /// The paper case's coupled runs against their measured peaks (docs/scaling.md):
-    /// medium fluid + medium solid 2.81 GB, fine + fine 16.6 GB (direct solid,
-    /// Newton); the fine run fits a 24 GiB machine with the 10 % margin.
+    /// medium fluid + medium solid 2.87 GB, fine + fine 16.96 GB (direct solid by
+    /// halves, Newton); the fine run fits a 24 GiB machine with the 10 % margin.
     #[test]
     fn coupled_estimates_match_the_measured_peaks() {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("cases/profiled-rod");
@@ -147,8 +147,8 @@ mod tests {
             estimate(&case, run)
         };
         for (fluid, solid, measured) in [
-            (MeshPreset::Medium, "medium", 2.81e9),
-            (MeshPreset::Fine, "fine", 16.6e9),
+            (MeshPreset::Medium, "medium", 2.87e9),
+            (MeshPreset::Fine, "fine", 16.96e9),
         ] {
             let e = estimate_of(fluid, solid).total();
             println!(

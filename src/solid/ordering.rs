@@ -12,7 +12,9 @@
 //! or which is small, is ordered by METIS nested dissection (`METIS_NodeND`). On
 //! the fine rod preset METIS alone cuts the whole rod with a 2 629-node separator
 //! where a cross-section has 1 201 nodes; the plane cuts lowered the factorization
-//! work by 13 % and nnz(L) by 5 % (docs/scaling.md).
+//! work by 13 % and nnz(L) by 5 % (docs/scaling.md). The top level is always cut
+//! (unless the mesh is small), and its two sides are reported ([`Dissection`]) so
+//! that they can be factorised independently ([`super::factor`]).
 
 use metis_sys as metis;
 

@@ -13,8 +13,8 @@
 //!   Stability of Numerical Algorithms*, 2nd ed., SIAM 2002, ch. 12) with CG in
 //!   place of plain refinement, which would need κ(K_c)·u_single < 1; the modes by
 //!   LOBPCG preconditioned by the same factor ([`super::lobpcg`]). Fine rod preset
-//!   (436 k DOFs, clamped–clamped, 6 modes, back to back with `direct`): 102.8 s
-//!   and 5.77 GB against 124.4 s and 7.78 GB (docs/scaling.md).
+//!   (436 k DOFs, clamped–clamped, 6 modes, back to back with `direct`): 55 s
+//!   and 5.7 GB against 73–82 s and 8.2 GB (docs/scaling.md).
 //! * `auto`: `direct` unless its estimated peak memory (src/resources.rs) exceeds the
 //!   memory available, then `mixed` if that fits, else `iterative` (slower, but
 //!   its memory grows like nnz(K)).
