@@ -586,15 +586,12 @@ mod tests {
         )
     }
 
-    /// Split at the middle point of a chain numbered from one end: each side is
-    /// one half of the chain, the separator the middle point, in the order
+    /// The symbolic factor of a 9-point chain split at its middle point: each side
+    /// is one half of the chain, the separator the middle point, in the order
     /// [left, right, middle] (a permutation the factor undoes).
-    #[test]
-    fn halves_and_their_separator_solve_the_whole_system() {
-        let n = 9;
-        let (pattern, values) = laplacian(n, 0.1);
+    fn split_at_the_middle(pattern: &SymbolicSparseColMat<usize>) -> Arc<SymbolicFactor> {
         let fwd: Vec<usize> = (0..4).chain(5..9).chain([4]).collect();
-        let mut inv = vec![0; n];
+        let mut inv = vec![0; fwd.len()];
         for (new, &old) in fwd.iter().enumerate() {
             inv[old] = new;
         }
@@ -603,7 +600,15 @@ mod tests {
             inv,
             interiors: vec![4, 4],
         };
-        let symbolic = Arc::new(SymbolicFactor::new(pattern.as_ref(), &dissection).unwrap());
+        Arc::new(SymbolicFactor::new(pattern.as_ref(), &dissection).unwrap())
+    }
+
+    /// The halves and the separator's block solve the whole system.
+    #[test]
+    fn halves_and_their_separator_solve_the_whole_system() {
+        let n = 9;
+        let (pattern, values) = laplacian(n, 0.1);
+        let symbolic = split_at_the_middle(&pattern);
         let factor = symbolic.factor(&values).unwrap();
         // Two right-hand sides made from known solutions x = A⁻¹ b.
         let x: Vec<f64> = (0..2 * n).map(|i| ((i * 37 % 11) as f64) - 5.0).collect();
@@ -627,19 +632,8 @@ mod tests {
     /// λ_min = 1.8 − 2 cos(π/6) > 0.
     #[test]
     fn an_indefinite_separator_block_is_an_error() {
-        let n = 9;
-        let (pattern, values) = laplacian(n, -0.2);
-        let fwd: Vec<usize> = (0..4).chain(5..9).chain([4]).collect();
-        let mut inv = vec![0; n];
-        for (new, &old) in fwd.iter().enumerate() {
-            inv[old] = new;
-        }
-        let dissection = Dissection {
-            fwd,
-            inv,
-            interiors: vec![4, 4],
-        };
-        let symbolic = Arc::new(SymbolicFactor::new(pattern.as_ref(), &dissection).unwrap());
+        let (pattern, values) = laplacian(9, -0.2);
+        let symbolic = split_at_the_middle(&pattern);
         match symbolic.factor(&values) {
             Err(SolidError::NotPositiveDefinite(m)) => assert!(m.contains("separator"), "{m}"),
             other => panic!(
