@@ -29,6 +29,8 @@ struct March {
     residual_drop: f64,
     max_iterations: usize,
     limiter_freeze: usize,
+    /// Newton's hand-over drop (`newton_switch_drop`; 0: the shipped rules).
+    newton_switch_drop: f64,
 }
 
 /// Newton–Krylov to machine precision (the default flux).
@@ -37,6 +39,7 @@ const NEWTON: March = March {
     residual_drop: 1e-10,
     max_iterations: 800,
     limiter_freeze: 100,
+    newton_switch_drop: 0.0,
 };
 
 /// Defect-correction GMRES (first-order Jacobian, LU-SGS preconditioner) to 1e-10:
@@ -47,6 +50,7 @@ const GMRES_TIGHT: March = March {
     residual_drop: 1e-10,
     max_iterations: 800,
     limiter_freeze: 100,
+    newton_switch_drop: 0.0,
 };
 
 /// A march for the fluxes with the anti-diffusion control (HLLC, AUSM+-up): to
@@ -61,6 +65,19 @@ const fn controlled(time_scheme: TimeScheme, max_iterations: usize) -> March {
         residual_drop: 1e-10,
         max_iterations,
         limiter_freeze: 0,
+        newton_switch_drop: 0.0,
+    }
+}
+
+/// The controlled march with Newton (the default scheme), handed over from its
+/// LU-SGS start-up only at a residual drop of 1e-3 (`newton_switch_drop`): from the
+/// shipped hand-over, at the LU-SGS stall near 0.1–0.2 with the shock still moving,
+/// Newton's large steps break HLLC down at the stagnation line; handed over at 1e-2
+/// it diverged, at 3e-3 it took 359 Newton iterations (measured, docs/flow.md).
+const fn late_newton(max_iterations: usize) -> March {
+    March {
+        newton_switch_drop: 1e-3,
+        ..controlled(TimeScheme::Newton, max_iterations)
     }
 }
 
@@ -82,6 +99,7 @@ fn cylinder(flux: FluxScheme, march: March) -> Cylinder {
         limiter_length: radius,
         max_iterations: march.max_iterations,
         limiter_freeze: march.limiter_freeze,
+        newton_switch_drop: march.newton_switch_drop,
         cd_tolerance: 0.0,
         ..Default::default()
     };
@@ -222,18 +240,19 @@ fn slau2_cylinder_is_carbuncle_free() {
 }
 
 /// HLLC with its anti-diffusion control (blended towards HLL where the pressure
-/// sensor sees a shock), LU-SGS at CFL 50 to 1e-10 (3 752 iterations, measured; Newton
-/// and `gmres` do not get there on this slab, docs/flow.md). Its stagnation Cp is
-/// 1.5 % *above* pitot on this grid (1.8389), an error of the size of SLAU2's 1.2 %
-/// below; 2 % is asked, as of SLAU2.
+/// sensor sees a shock), Newton handed over at 1e-3 to 1e-10 (1 467 iterations, 28
+/// of them Newton, measured; LU-SGS alone took 3 752, docs/flow.md). Its stagnation
+/// Cp is 1.5 % *above* pitot on this grid (1.8389), an error of the size of SLAU2's
+/// 1.2 % below; 2 % is asked, as of SLAU2.
 #[test]
 fn hllc_cylinder_is_carbuncle_free() {
-    assert_cylinder(FluxScheme::Hllc, controlled(TimeScheme::LuSgs, 5000), 0.02);
+    assert_cylinder(FluxScheme::Hllc, late_newton(3000), 0.02);
 }
 
 /// AUSM+-up with the same control, `gmres` to 1e-10 (883 iterations, measured; with
-/// LU-SGS it held 3e-4 after 5 000). Its stagnation Cp is 0.2 % above pitot (1.8156);
-/// 2 % is asked, as of the other non-default fluxes.
+/// LU-SGS it held 3e-4 after 5 000; Newton handed over at 1e-3 converged too, but
+/// after 3 375 LU-SGS iterations, docs/flow.md). Its stagnation Cp is 0.2 % above
+/// pitot (1.8156); 2 % is asked, as of the other non-default fluxes.
 #[test]
 fn ausm_plus_up_cylinder_is_carbuncle_free() {
     assert_cylinder(

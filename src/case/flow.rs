@@ -60,6 +60,9 @@ pub struct FlowSpec {
     /// `time_scheme = "newton"`: Newton takes over from LU-SGS once the second-order
     /// residual has fallen to this fraction of its peak (1: at once).
     pub newton_switch: f64,
+    /// … or, if positive, only once the residual drop has reached this value
+    /// (the fraction, stall and 150-iteration rules off; 0: off, the default).
+    pub newton_switch_drop: f64,
     /// Most iterations of the Rusanov first-order start (default 200, 60 for the
     /// viscous models), and of the chosen flux at first order; each start phase also
     /// ends at a residual drop of `phase_drop`.
@@ -120,6 +123,7 @@ impl Default for FlowSpec {
             newton_krylov_tol: n.newton_krylov_tol,
             newton_krylov_restarts: n.newton_krylov_restarts,
             newton_switch: n.newton_switch,
+            newton_switch_drop: n.newton_switch_drop,
             startup_iterations: None,
             first_order_iterations: n.first_order_iterations,
             phase_drop: n.phase_drop,
@@ -172,6 +176,7 @@ impl FlowSpec {
             newton_krylov_tol: self.newton_krylov_tol,
             newton_krylov_restarts: self.newton_krylov_restarts,
             newton_switch: self.newton_switch,
+            newton_switch_drop: self.newton_switch_drop,
             newton_second_order: false,
             startup_iterations: self.startup_iterations.unwrap_or(base.startup_iterations),
             first_order_iterations: self.first_order_iterations,
@@ -225,6 +230,12 @@ pub(super) fn validate_flow(f: &FlowSpec) -> Result<(), (String, String)> {
         return bad(
             "newton_switch",
             format!("must lie in (0, 1] (got {})", f.newton_switch),
+        );
+    }
+    if !(0.0..1.0).contains(&f.newton_switch_drop) {
+        return bad(
+            "newton_switch_drop",
+            format!("must lie in [0, 1) (got {})", f.newton_switch_drop),
         );
     }
     if !(0.0..1.0).contains(&f.limiter_freeze_drop) {

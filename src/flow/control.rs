@@ -108,7 +108,9 @@ impl Phases {
 /// the residual has fallen to `newton_switch` × its peak in that phase, for the
 /// Euler equations once LU-SGS stalls (its best residual has not halved in
 /// [`Self::STALL`] iterations), or after [`Self::MAX_LU_SGS`] second-order
-/// iterations. While the
+/// iterations; with a positive `newton_switch_drop`, instead only once the residual
+/// drop has reached it (HLLC on the cylinder slab: Newton fails from the stall at
+/// 0.1–0.2, converges from 1e-3; docs/flow.md). While the
 /// bow shock settles and the limiter switches, a Newton step lowers the coarse rod's
 /// residual by only ≈ 0.7 for the cost of ≈ 20 LU-SGS steps, which lower it by
 /// ≈ 0.93 each; Newton pays once the iteration nears its quadratic end-game.
@@ -150,6 +152,9 @@ impl Handover {
         self.peak = self.peak.max(drop);
         self.iterations += 1;
         let since = self.halving.note(drop);
+        if num.newton_switch_drop > 0.0 {
+            return drop <= num.newton_switch_drop;
+        }
         num.newton_switch >= 1.0
             || drop <= num.newton_switch * self.peak
             || (self.on_stall && since >= Self::STALL)
@@ -539,7 +544,19 @@ mod tests {
             .position(|k| halving_slowly.ready(&low_switch, 0.5f64.powf(k as f64 / 19.0)))
             .unwrap();
         assert_eq!(first, Handover::MAX_LU_SGS);
+        // A hand-over drop: LU-SGS marches past the stall and the cap until it.
+        let late = Numerics {
+            newton_switch_drop: 1e-3,
+            ..num
+        };
+        let mut creeping = Handover::new(true);
+        let first = (0..2000)
+            .position(|k| creeping.ready(&late, 0.1 * 0.99f64.powi(k)))
+            .unwrap();
+        // 0.1 · 0.99^k ≤ 1e-3 first at k = 459.
+        assert_eq!(first, 459);
     }
+
     /// At α = 0 the force is a small axial drag: an absolute tolerance of 1e-5 on
     /// C_D (the former criterion) would stop while C_D = 0.05 still drifts 1.2 %
     /// over a window; the scaled criterion waits until the drift is below 1e-5 |F|.

@@ -114,6 +114,13 @@ pub struct Numerics {
     /// Newton takes over from the LU-SGS start-up once the second-order residual has
     /// fallen to this fraction of its peak (1: at the start of the second-order phase).
     pub newton_switch: f64,
+    /// … but if positive, only once the residual drop (against the cold start's
+    /// reference) has reached this value: the `newton_switch`, stall and
+    /// iteration-cap rules of [`super::control::Handover`] are then off and LU-SGS
+    /// marches until it gets there (0: off, the default). For a start-up whose
+    /// LU-SGS creeps but whose Newton fails from the early state (HLLC and
+    /// AUSM+-up on the cylinder slab, docs/flow.md).
+    pub newton_switch_drop: f64,
     /// GMRES Jacobian of the full second-order residual (Newton) instead of the
     /// first-order one (defect correction, more robust).
     pub newton_second_order: bool,
@@ -253,6 +260,7 @@ impl Default for Numerics {
             newton_krylov_tol: 1e-3,
             newton_krylov_restarts: 0,
             newton_switch: 0.02,
+            newton_switch_drop: 0.0,
             newton_second_order: false,
             startup_iterations: 200,
             first_order_iterations: 100,
