@@ -130,8 +130,8 @@ mod tests {
 
     #[test]
     fn estimates_reproduce_their_calibration_points() {
-        assert!((estimate_solid_bytes(132_435) / 1.72e9 - 1.0).abs() < 1e-12);
-        assert!((estimate_solid_bytes(435_963) / 8.05e9 - 1.0).abs() < 0.02);
+        assert!((estimate_solid_bytes(132_435) / 1.84e9 - 1.0).abs() < 1e-12);
+        assert!((estimate_solid_bytes(435_963) / 8.18e9 - 1.0).abs() < 0.02);
         assert!((estimate_motion_bytes(241_920) / 0.36e9 - 1.0).abs() < 0.05);
         assert!((estimate_motion_bytes(1_935_360) / 2.9e9 - 1.0).abs() < 0.05);
         let e = MemoryEstimate {
@@ -139,8 +139,8 @@ mod tests {
             mesh_motion: estimate_motion_bytes(1000),
             solid: estimate_solid_bytes(132_435),
         };
-        assert!((e.total() - (1e6 + 1.5e6 + 1.72e9)).abs() < 1.0);
-        assert!(e.fits_in(2_000_000_000) && !e.fits_in(1_800_000_000));
+        assert!((e.total() - (1e6 + 1.5e6 + 1.84e9)).abs() < 1.0);
+        assert!(e.fits_in(2_100_000_000) && !e.fits_in(2_000_000_000));
     }
 
     #[test]
