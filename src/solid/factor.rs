@@ -59,6 +59,8 @@ struct SidePattern {
     /// 75 MB less on the fine rod preset).
     source: Vec<u32>,
     cholesky: SymbolicCholesky<usize>,
+    /// The most rows of a supernode's block (the scratch of a solve).
+    max_rows: usize,
 }
 
 /// The symbolic factorization of a pattern by halves: the two sides (or the
@@ -257,27 +259,32 @@ impl SidePattern {
         };
         // With the identity ordering faer's symbolic factorization reads the upper
         // triangle, whatever side it is told.
+        let sparse = |e| SolidError::Sparse(format!("{e:?}"));
+        let upper = lower.as_ref().transpose().to_col_major().map_err(sparse)?;
         let cholesky = factorize_symbolic_cholesky(
-            transposed(lower.as_ref()).as_ref(),
+            upper.as_ref(),
             Side::Upper,
             SymmetricOrdering::Identity,
             params,
         )
-        .map_err(|e| SolidError::Sparse(format!("{e:?}")))?;
+        .map_err(sparse)?;
+        let sym = supernodal(&cholesky);
+        let max_rows = (0..sym.n_supernodes())
+            .map(|s| sym_pattern_len(sym, s) + sym.supernode_end()[s] - sym.supernode_begin()[s])
+            .max()
+            .unwrap_or(0);
         Ok(Self {
             dofs,
             interior,
             lower,
             source,
             cholesky,
+            max_rows,
         })
     }
 
     fn supernodal(&self) -> &SymbolicSupernodalCholesky<usize> {
-        match self.cholesky.raw() {
-            SymbolicCholeskyRaw::Supernodal(s) => s,
-            SymbolicCholeskyRaw::Simplicial(_) => unreachable!("forced supernodal"),
-        }
+        supernodal(&self.cholesky)
     }
 
     /// The numeric factor of K_h and its separator block Λ_h.
@@ -319,16 +326,13 @@ impl SidePattern {
     /// this is a truncation, in place (a large block is shrunk by the allocator's
     /// remapping, not copied).
     fn interior_part<T: RealField + Copy>(&self, mut l: Vec<T>) -> SideFactor<T> {
-        let len = self
-            .interior_supernodes(&l)
-            .last()
-            .map_or(0, |(block, _, start, _)| {
-                let k = self
-                    .supernodal()
-                    .supernode_begin()
-                    .partition_point(|&s| s < start);
-                self.supernodal().col_ptr_for_val()[k] + block.nrows() * block.ncols()
-            });
+        let len = match self.interior_supernode_count() {
+            0 => 0,
+            count => {
+                let last = self.interior_layout(count - 1);
+                last.offset + last.rows * last.interior
+            }
+        };
         l.truncate(len);
         l.shrink_to_fit();
         SideFactor { l }
@@ -370,26 +374,42 @@ impl SidePattern {
         })
     }
 
+    /// Number of supernodes with interior columns (they come first).
+    fn interior_supernode_count(&self) -> usize {
+        self.supernodal()
+            .supernode_begin()
+            .partition_point(|&start| start < self.interior)
+    }
+
+    /// Where supernode `k`'s block of L lies and which of its columns are interior.
+    fn interior_layout(&self, k: usize) -> SupernodeLayout<'_> {
+        let sym = self.supernodal();
+        let (start, end) = (sym.supernode_begin()[k], sym.supernode_end()[k]);
+        let pattern = &sym.row_idx()[sym.col_ptr_for_row_idx()[k]..][..sym_pattern_len(sym, k)];
+        SupernodeLayout {
+            start,
+            width: end - start,
+            interior: (end - start).min(self.interior - start),
+            rows: end - start + pattern.len(),
+            offset: sym.col_ptr_for_val()[k],
+            pattern,
+        }
+    }
+
     /// The supernodes with interior columns, in elimination order: for each, the
-    /// interior columns of its block of L (rows: its own columns, then its
-    /// pattern; in `l`, which may hold only these columns of the last one), the
-    /// pattern, its first column and its width.
+    /// interior columns of its block of L (in `l`, which may hold only these
+    /// columns of the last one) and its layout.
     fn interior_supernodes<'a, T: RealField + Copy>(
         &'a self,
         l: &'a [T],
-    ) -> impl DoubleEndedIterator<Item = (MatRef<'a, T>, &'a [usize], usize, usize)> + 'a {
-        let sym = self.supernodal();
-        let count = sym
-            .supernode_begin()
-            .partition_point(|&start| start < self.interior);
-        (0..count).map(move |k| {
-            let (start, end) = (sym.supernode_begin()[k], sym.supernode_end()[k]);
-            let pattern = &sym.row_idx()[sym.col_ptr_for_row_idx()[k]..][..sym_pattern_len(sym, k)];
-            let (width, rows) = (end - start, end - start + pattern.len());
-            let c = width.min(self.interior - start);
-            let from = sym.col_ptr_for_val()[k];
-            let block = MatRef::from_column_major_slice(&l[from..from + rows * c], rows, c);
-            (block, pattern, start, width)
+    ) -> impl DoubleEndedIterator<Item = (MatRef<'a, T>, SupernodeLayout<'a>)> + 'a {
+        (0..self.interior_supernode_count()).map(move |k| {
+            let s = self.interior_layout(k);
+            let values = &l[s.offset..s.offset + s.rows * s.interior];
+            (
+                MatRef::from_column_major_slice(values, s.rows, s.interior),
+                s,
+            )
         })
     }
 
@@ -398,8 +418,17 @@ impl SidePattern {
     /// (`l_solve_with_conj`) over the interior supernodes only.
     fn forward<T: RealField + Copy>(&self, l: &[T], mut x: MatMut<'_, T>, tmp: &mut Mat<T>) {
         let k = x.ncols();
-        for (block, pattern, start, width) in self.interior_supernodes(l) {
-            let c = block.ncols();
+        for (
+            block,
+            SupernodeLayout {
+                start,
+                width,
+                interior: c,
+                pattern,
+                ..
+            },
+        ) in self.interior_supernodes(l)
+        {
             let (top, below) = block.split_at_row(c);
             solve_lower_triangular_in_place(top, x.rb_mut().subrows_mut(start, c), Par::Seq);
             let mut t = tmp.as_mut().submatrix_mut(0, 0, below.nrows(), k);
@@ -424,8 +453,17 @@ impl SidePattern {
     /// the interior rows become L_h⁻ᵀ (y_h − W_h x_S).
     fn backward<T: RealField + Copy>(&self, l: &[T], mut x: MatMut<'_, T>, tmp: &mut Mat<T>) {
         let k = x.ncols();
-        for (block, pattern, start, width) in self.interior_supernodes(l).rev() {
-            let c = block.ncols();
+        for (
+            block,
+            SupernodeLayout {
+                start,
+                width,
+                interior: c,
+                pattern,
+                ..
+            },
+        ) in self.interior_supernodes(l).rev()
+        {
             let (top, below) = block.split_at_row(c);
             let mut t = tmp.as_mut().submatrix_mut(0, 0, below.nrows(), k);
             let rows = (start + c..start + width).chain(pattern.iter().copied());
@@ -452,39 +490,35 @@ impl SidePattern {
 
     /// Scratch for [`Self::forward`] and [`Self::backward`] with `k` columns.
     fn scratch<T: RealField + Copy>(&self, k: usize) -> Mat<T> {
-        let sym = self.supernodal();
-        let rows = (0..sym.n_supernodes())
-            .map(|s| sym_pattern_len(sym, s) + sym.supernode_end()[s] - sym.supernode_begin()[s])
-            .max()
-            .unwrap_or(0);
-        Mat::zeros(rows, k)
+        Mat::zeros(self.max_rows, k)
+    }
+}
+
+/// A supernode's block of L: its first column, width and pattern (the rows below
+/// its own columns), the offset of its values, its row count and how many of its
+/// columns are interior.
+#[derive(Debug, Clone, Copy)]
+struct SupernodeLayout<'a> {
+    start: usize,
+    width: usize,
+    interior: usize,
+    rows: usize,
+    offset: usize,
+    pattern: &'a [usize],
+}
+
+/// The supernodal structure of a symbolic factor computed with
+/// `FORCE_SUPERNODAL`.
+fn supernodal(cholesky: &SymbolicCholesky<usize>) -> &SymbolicSupernodalCholesky<usize> {
+    match cholesky.raw() {
+        SymbolicCholeskyRaw::Supernodal(s) => s,
+        SymbolicCholeskyRaw::Simplicial(_) => unreachable!("forced supernodal"),
     }
 }
 
 /// Number of pattern rows (below its own columns) of supernode `s`.
 fn sym_pattern_len(sym: &SymbolicSupernodalCholesky<usize>, s: usize) -> usize {
     sym.col_ptr_for_row_idx()[s + 1] - sym.col_ptr_for_row_idx()[s]
-}
-
-/// The transpose of a square sparsity pattern (rows sorted).
-fn transposed(a: SymbolicSparseColMatRef<'_, usize>) -> SymbolicSparseColMat<usize> {
-    let n = a.ncols();
-    let mut col_ptr = vec![0usize; n + 1];
-    for &i in a.row_idx() {
-        col_ptr[i + 1] += 1;
-    }
-    for j in 0..n {
-        col_ptr[j + 1] += col_ptr[j];
-    }
-    let mut next = col_ptr.clone();
-    let mut row_idx = vec![0usize; a.row_idx().len()];
-    for j in 0..n {
-        for i in a.row_idx_of_col(j) {
-            row_idx[next[i]] = j;
-            next[i] += 1;
-        }
-    }
-    SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx)
 }
 
 /// One side's numeric factor: the interior columns of L of K_h.

@@ -217,29 +217,6 @@ impl Cut {
     }
 }
 
-/// The smaller of the median-plane cut and METIS's vertex separator of the piece
-/// `nodes` (its induced `graph`), and whether it is the plane's; None for a piece
-/// below [`MIN_PLANE_PIECE`] nodes or one neither can cut.
-fn smaller_cut(
-    nbr_ptr: &[usize],
-    nbr: &[usize],
-    coords: &[Vec3],
-    nodes: &[usize],
-    graph: &mut Graph,
-    side: &mut [u8],
-) -> Result<Option<(Cut, bool)>, SolidError> {
-    if nodes.len() < MIN_PLANE_PIECE {
-        return Ok(None);
-    }
-    let metis = Cut::from_metis(nodes, &graph.metis_separator()?);
-    let plane = plane_cut(nbr_ptr, nbr, coords, nodes, side);
-    Ok(match (plane, metis) {
-        (Some(p), Some(m)) if m.separator.len() <= p.separator.len() => Some((m, false)),
-        (Some(p), _) => Some((p, true)),
-        (None, m) => m.map(|m| (m, false)),
-    })
-}
-
 /// The node-adjacency graph of the mesh and the scratch of the recursion.
 struct Dissector<'a> {
     nbr_ptr: &'a [usize],
@@ -263,19 +240,24 @@ impl Dissector<'_> {
         graph
     }
 
+    /// The smaller of the median-plane cut and METIS's vertex separator of the
+    /// piece `nodes` (its induced `graph`), and whether it is the plane's; None for
+    /// a piece below [`MIN_PLANE_PIECE`] nodes or one neither can cut.
     fn cut(
         &mut self,
         nodes: &[usize],
         graph: &mut Graph,
     ) -> Result<Option<(Cut, bool)>, SolidError> {
-        smaller_cut(
-            self.nbr_ptr,
-            self.nbr,
-            self.coords,
-            nodes,
-            graph,
-            &mut self.side,
-        )
+        if nodes.len() < MIN_PLANE_PIECE {
+            return Ok(None);
+        }
+        let metis = Cut::from_metis(nodes, &graph.metis_separator()?);
+        let plane = plane_cut(self.nbr_ptr, self.nbr, self.coords, nodes, &mut self.side);
+        Ok(match (plane, metis) {
+            (Some(p), Some(m)) if m.separator.len() <= p.separator.len() => Some((m, false)),
+            (Some(p), _) => Some((p, true)),
+            (None, m) => m.map(|m| (m, false)),
+        })
     }
 
     /// Appends the elimination order of the piece `nodes` to `order` (the
