@@ -418,17 +418,8 @@ impl SidePattern {
     /// (`l_solve_with_conj`) over the interior supernodes only.
     fn forward<T: RealField + Copy>(&self, l: &[T], mut x: MatMut<'_, T>, tmp: &mut Mat<T>) {
         let k = x.ncols();
-        for (
-            block,
-            SupernodeLayout {
-                start,
-                width,
-                interior: c,
-                pattern,
-                ..
-            },
-        ) in self.interior_supernodes(l)
-        {
+        for (block, s) in self.interior_supernodes(l) {
+            let (start, c) = (s.start, s.interior);
             let (top, below) = block.split_at_row(c);
             solve_lower_triangular_in_place(top, x.rb_mut().subrows_mut(start, c), Par::Seq);
             let mut t = tmp.as_mut().submatrix_mut(0, 0, below.nrows(), k);
@@ -440,8 +431,7 @@ impl SidePattern {
                 T::one_impl(),
                 Par::Seq,
             );
-            let rows = (start + c..start + width).chain(pattern.iter().copied());
-            for (q, i) in rows.enumerate() {
+            for (q, i) in s.rows_below().enumerate() {
                 for j in 0..k {
                     x[(i, j)] -= t[(q, j)];
                 }
@@ -453,21 +443,11 @@ impl SidePattern {
     /// the interior rows become L_h⁻ᵀ (y_h − W_h x_S).
     fn backward<T: RealField + Copy>(&self, l: &[T], mut x: MatMut<'_, T>, tmp: &mut Mat<T>) {
         let k = x.ncols();
-        for (
-            block,
-            SupernodeLayout {
-                start,
-                width,
-                interior: c,
-                pattern,
-                ..
-            },
-        ) in self.interior_supernodes(l).rev()
-        {
+        for (block, s) in self.interior_supernodes(l).rev() {
+            let (start, c) = (s.start, s.interior);
             let (top, below) = block.split_at_row(c);
             let mut t = tmp.as_mut().submatrix_mut(0, 0, below.nrows(), k);
-            let rows = (start + c..start + width).chain(pattern.iter().copied());
-            for (q, i) in rows.enumerate() {
+            for (q, i) in s.rows_below().enumerate() {
                 for j in 0..k {
                     t[(q, j)] = x[(i, j)];
                 }
@@ -505,6 +485,14 @@ struct SupernodeLayout<'a> {
     rows: usize,
     offset: usize,
     pattern: &'a [usize],
+}
+
+impl SupernodeLayout<'_> {
+    /// The rows of L below the interior columns' diagonal block, in block order:
+    /// the supernode's own non-interior columns, then its pattern.
+    fn rows_below(&self) -> impl Iterator<Item = usize> + '_ {
+        (self.start + self.interior..self.start + self.width).chain(self.pattern.iter().copied())
+    }
 }
 
 /// The supernodal structure of a symbolic factor computed with
