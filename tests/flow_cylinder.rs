@@ -22,36 +22,41 @@ struct Cylinder {
     converged: bool,
 }
 
-/// How a cylinder test marches: the scheme, the residual drop to reach, the
-/// iteration budget and the limiter's iteration freeze (`limiter_freeze`).
+/// How a cylinder test marches to [`RESIDUAL_DROP`]: the scheme, the iteration
+/// budget and the limiter's iteration freeze (`limiter_freeze`).
 struct March {
     time_scheme: TimeScheme,
-    residual_drop: f64,
     max_iterations: usize,
     limiter_freeze: usize,
     /// Newton's hand-over drop (`newton_switch_drop`; 0: the shipped rules).
     newton_switch_drop: f64,
 }
 
+/// Every cylinder test converges to machine precision.
+const RESIDUAL_DROP: f64 = 1e-10;
+
+/// With `time_scheme`, the iteration budget and the limiter's iteration
+/// freeze (0: frozen only by the stall rule); the shipped Newton hand-over.
+const fn to_machine_precision(
+    time_scheme: TimeScheme,
+    max_iterations: usize,
+    limiter_freeze: usize,
+) -> March {
+    March {
+        time_scheme,
+        max_iterations,
+        limiter_freeze,
+        newton_switch_drop: 0.0,
+    }
+}
+
 /// Newton–Krylov to machine precision (the default flux).
-const NEWTON: March = March {
-    time_scheme: TimeScheme::Newton,
-    residual_drop: 1e-10,
-    max_iterations: 800,
-    limiter_freeze: 100,
-    newton_switch_drop: 0.0,
-};
+const NEWTON: March = to_machine_precision(TimeScheme::Newton, 800, 100);
 
 /// Defect-correction GMRES (first-order Jacobian, LU-SGS preconditioner) to 1e-10:
 /// on this slab SLAU2's Newton path leaves its LU-SGS start-up with near-vacuum
 /// cells in the bow shock and does not recover (measured), while GMRES converges.
-const GMRES_TIGHT: March = March {
-    time_scheme: TimeScheme::Gmres,
-    residual_drop: 1e-10,
-    max_iterations: 800,
-    limiter_freeze: 100,
-    newton_switch_drop: 0.0,
-};
+const GMRES_TIGHT: March = to_machine_precision(TimeScheme::Gmres, 800, 100);
 
 /// A march for the fluxes with the anti-diffusion control (HLLC, AUSM+-up): to
 /// 1e-10 with the limiter, and with it the shock sensor, frozen only once the
@@ -60,13 +65,7 @@ const GMRES_TIGHT: March = March {
 /// leaves plain HLLC where the shock arrives later: with LU-SGS, HLLC then froze into
 /// a state with near-vacuum cells at 0.74 (measured, docs/flow.md).
 const fn controlled(time_scheme: TimeScheme, max_iterations: usize) -> March {
-    March {
-        time_scheme,
-        residual_drop: 1e-10,
-        max_iterations,
-        limiter_freeze: 0,
-        newton_switch_drop: 0.0,
-    }
+    to_machine_precision(time_scheme, max_iterations, 0)
 }
 
 /// The controlled march with Newton (the default scheme), handed over from its
@@ -94,7 +93,7 @@ fn cylinder(flux: FluxScheme, march: March) -> Cylinder {
     let numerics = Numerics {
         flux,
         time_scheme: march.time_scheme,
-        residual_drop: march.residual_drop,
+        residual_drop: RESIDUAL_DROP,
         limiter_k: 1.0,
         limiter_length: radius,
         max_iterations: march.max_iterations,

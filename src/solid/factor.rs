@@ -328,10 +328,7 @@ impl SidePattern {
     fn interior_part<T: RealField + Copy>(&self, mut l: Vec<T>) -> SideFactor<T> {
         let len = match self.interior_supernode_count() {
             0 => 0,
-            count => {
-                let last = self.interior_layout(count - 1);
-                last.offset + last.rows * last.interior
-            }
+            count => self.interior_layout(count - 1).interior_end(),
         };
         l.truncate(len);
         l.shrink_to_fit();
@@ -405,7 +402,7 @@ impl SidePattern {
     ) -> impl DoubleEndedIterator<Item = (MatRef<'a, T>, SupernodeLayout<'a>)> + 'a {
         (0..self.interior_supernode_count()).map(move |k| {
             let s = self.interior_layout(k);
-            let values = &l[s.offset..s.offset + s.rows * s.interior];
+            let values = &l[s.offset..s.interior_end()];
             (
                 MatRef::from_column_major_slice(values, s.rows, s.interior),
                 s,
@@ -488,6 +485,11 @@ struct SupernodeLayout<'a> {
 }
 
 impl SupernodeLayout<'_> {
+    /// The end, in the values of L, of the interior columns of this block.
+    fn interior_end(&self) -> usize {
+        self.offset + self.rows * self.interior
+    }
+
     /// The rows of L below the interior columns' diagonal block, in block order:
     /// the supernode's own non-interior columns, then its pattern.
     fn rows_below(&self) -> impl Iterator<Item = usize> + '_ {
