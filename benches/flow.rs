@@ -58,6 +58,7 @@ fn bench(c: &mut Criterion) {
     let opt = ResidualOptions {
         flux: settings.numerics.flux,
         second_order: true,
+        limiter: Default::default(),
         limiter_k: settings.numerics.limiter_k,
         freeze_limiter: false,
         l_ref: settings.numerics.limiter_length,

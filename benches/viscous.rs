@@ -44,6 +44,7 @@ fn bench(c: &mut Criterion) {
     let opt = ResidualOptions {
         flux: FluxScheme::default(),
         second_order: true,
+        limiter: Default::default(),
         limiter_k: 0.3,
         freeze_limiter: false,
         l_ref: 0.004,

@@ -32,6 +32,7 @@ fn uniform_supersonic_flow_is_preserved_on_a_perturbed_mixed_mesh() {
             let opt = ResidualOptions {
                 flux,
                 second_order,
+                limiter: Default::default(),
                 limiter_k: 5.0,
                 freeze_limiter: false,
                 l_ref: 1.0,

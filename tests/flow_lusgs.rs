@@ -90,6 +90,7 @@ fn cylinder_step(order: SweepOrder, sweeps: usize, threads: usize) -> (Vec<Cons>
     let opt = ResidualOptions {
         flux: FluxScheme::Rusanov,
         second_order: false,
+        limiter: Default::default(),
         limiter_k: 5.0,
         freeze_limiter: false,
         l_ref: 0.002,

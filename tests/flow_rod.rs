@@ -11,9 +11,9 @@
 
 use std::path::Path;
 
-use aerorod::case::{Case, MeshPreset};
+use aerorod::case::{Case, FlowSpec, MeshPreset};
 use aerorod::flow::FlowModel;
-use aerorod::flow::{solve, FlowState, StopReason, TimeScheme};
+use aerorod::flow::{solve, FlowResult, FlowState, LimiterKind, StopReason, TimeScheme};
 use aerorod::mesh::{rod_fluid_mesh, FluidMesh};
 use aerorod::problem::flow::flow_settings;
 use aerorod::problem::patches::PatchTable;
@@ -134,24 +134,65 @@ fn krylov_restarts_recover_a_truncated_newton_step() {
 }
 
 /// `flux` converges the coarse rod's second-order equations to 1e-10 from the
-/// grid-sequenced start within `max_iterations`, to a C_D inside the independent
-/// bounds (the low-dissipation fluxes' C_D depends on where the limiter froze, so
-/// it is not checked to a digit).
-fn assert_converges_at_second_order(flux: aerorod::flow::FluxScheme, max_iterations: usize) {
+/// grid-sequenced start within `max_iterations`, with the case's `[flow]` changed by
+/// `adjust`, to a C_D inside the independent bounds (with the Venkatakrishnan
+/// limiter the low-dissipation fluxes' C_D depends on where the limiter froze, so it
+/// is not checked to a digit here).
+fn converged_at_second_order(
+    flux: aerorod::flow::FluxScheme,
+    max_iterations: usize,
+    adjust: impl Fn(&mut FlowSpec),
+) -> FlowResult {
     let (mut case, _) = coarse();
     case.spec.flow.flux = flux;
     case.spec.flow.residual_drop = 1e-10;
     case.spec.flow.cd_tolerance = 0.0;
     case.spec.flow.max_iterations = max_iterations;
+    adjust(&mut case.spec.flow);
     let problem = FlowProblem::new(&case).expect("flow problem");
     let (r, _) = problem.solve_cold(&case, &mut |_| {}).expect("flow");
-    let cd = r.forces.as_ref().map_or(f64::NAN, |f| f.coefficients.CD);
+    let cd = drag(&r);
     eprintln!(
-        "{flux} coarse: {} iterations, drop {:.2e}, CD {cd:.6}",
-        r.iterations, r.residual_drop
+        "{flux} coarse ({} limiter, CFL growth {:?}): {} iterations, drop {:.2e}, CD {cd:.12}",
+        case.spec.flow.limiter.name(),
+        case.spec.flow.cfl_growth,
+        r.iterations,
+        r.residual_drop
     );
     assert_eq!(r.stop, StopReason::ResidualDrop);
     assert!(within_independent_bounds(cd), "C_D = {cd}");
+    r
+}
+
+fn drag(r: &FlowResult) -> f64 {
+    r.forces.as_ref().map_or(f64::NAN, |f| f.coefficients.CD)
+}
+
+fn assert_converges_at_second_order(flux: aerorod::flow::FluxScheme, max_iterations: usize) {
+    converged_at_second_order(flux, max_iterations, |_| {});
+}
+
+/// SLAU2 with the van Albada limiter, live throughout (differentiable, nothing to
+/// freeze): within 100 iterations on the rod's mesh after the sequencing level
+/// (measured: 77 with `cfl_growth = 1.5`, 83 with 2), and two paths (the two CFL growths) land on one
+/// discrete solution. With the Venkatakrishnan limiter, frozen wherever its
+/// transient stood, SLAU2's converged C_D moved by up to 4e-4 relative between
+/// paths; here the two differ by 4e-11 (measured), and 1e-8 relative is asked, the
+/// room a 1e-10 residual leaves.
+#[test]
+fn slau2_with_van_albada_converges_to_one_answer_whatever_the_path() {
+    let with_growth = |growth: f64| {
+        move |f: &mut FlowSpec| {
+            f.limiter = LimiterKind::VanAlbada;
+            f.cfl_growth = Some(growth);
+        }
+    };
+    let slau2 = aerorod::flow::FluxScheme::Slau2;
+    // The cap applies to the 3 780-cell sequencing level too (195 iterations).
+    let a = converged_at_second_order(slau2, 250, with_growth(1.5));
+    let b = converged_at_second_order(slau2, 250, with_growth(2.0));
+    assert!(a.iterations <= 100, "{} iterations", a.iterations);
+    assert!(((drag(&a) - drag(&b)) / drag(&a)).abs() < 1e-8);
 }
 
 /// SLAU2, the least dissipative AUSM-family flux here, converges once a failed

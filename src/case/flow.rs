@@ -4,7 +4,8 @@
 //! ```toml
 //! [flow]
 //! flux = "rusanov"          # rusanov (default) | slau2 | ausm+up | hllc
-//! order = 2                 # 1 | 2 (MUSCL, Venkatakrishnan limiter)
+//! order = 2                 # 1 | 2 (MUSCL)
+//! limiter = "venkatakrishnan"  # venkatakrishnan (default) | van-albada
 //! time_scheme = "newton"    # newton | lu-sgs | gmres | rk4
 //! cfl = 50.0                # CFL cap of the ramp
 //! residual_drop = 1e-6
@@ -17,7 +18,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::flow::{FlowModel, FluxScheme, Numerics, TimeScheme};
+use crate::flow::{FlowModel, FluxScheme, LimiterKind, Numerics, TimeScheme};
 
 /// `[flow]` table.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
@@ -40,6 +41,8 @@ pub struct FlowSpec {
     pub cfl_explicit: f64,
     /// Venkatakrishnan limiter K; the threshold uses the mean rod diameter as length.
     pub limiter_k: f64,
+    /// `venkatakrishnan` (default) or `van-albada`.
+    pub limiter: LimiterKind,
     /// Freeze the limiter after this many second-order iterations (0: never; default
     /// 100, 150 for the viscous models) …
     pub limiter_freeze: Option<usize>,
@@ -113,6 +116,7 @@ impl Default for FlowSpec {
             cfl_growth: None,
             cfl_explicit: n.cfl_explicit,
             limiter_k: n.limiter_k,
+            limiter: n.limiter,
             limiter_freeze: None,
             limiter_freeze_drop: n.limiter_freeze_drop,
             sgs_sweeps: n.sgs_sweeps,
@@ -158,6 +162,7 @@ impl FlowSpec {
             flux: self.flux,
             order: self.order,
             limiter_k: self.limiter_k,
+            limiter: self.limiter,
             limiter_freeze: self.limiter_freeze.unwrap_or(base.limiter_freeze),
             limiter_freeze_drop: self.limiter_freeze_drop,
             limiter_length,

@@ -266,6 +266,7 @@ fn summary(
             "order": n.order,
             "cfl_max": n.cfl_max,
             "limiter_k": n.limiter_k,
+            "limiter": n.limiter.name(),
         },
     })
 }

@@ -49,6 +49,7 @@ pub use discretization::Discretization;
 pub use flux::FluxScheme;
 pub use forces::{Coefficients, ForceReference, Forces, SectionLoad};
 pub use gas::{Cons, Gas, Prim};
+pub use reconstruction::LimiterKind;
 pub use residual::{residual, ResidualOptions, Workspace};
 pub use settings::{FlowSettings, Freestream, Numerics, TimeScheme};
 pub use state::FlowState;

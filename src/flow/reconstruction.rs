@@ -6,8 +6,12 @@
 //! φ = min over faces of Φ(Δ₋, Δ₊) with Δ₋ = ∇q·(x_f − x_c), Δ₊ = q_max − q_c (or
 //! q_min − q_c when Δ₋ < 0), Φ = [(Δ₊² + ε²) Δ₋ + 2 Δ₋² Δ₊] / [Δ₋ (Δ₊² + 2Δ₋² + Δ₊Δ₋ + ε²)],
 //! ε² = (K h / L_ref)³ q_ref² (made dimensionless with the free-stream scales).
+//!
+//! Or van Albada per face (`[flow] limiter = "van-albada"`): differentiable, with no
+//! minimum or maximum over neighbours, so it needs no freezing ([`van_albada`]).
 
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 use super::discretization::{neighbour_centroid, Discretization};
 use super::gas::Prim;
@@ -116,6 +120,46 @@ fn venkat(dm: f64, dp: f64, eps2: f64) -> f64 {
     }
 }
 
+/// The slope limiter of the MUSCL reconstruction (`[flow] limiter`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
+pub enum LimiterKind {
+    /// Venkatakrishnan per cell: φ = min over the faces, with the neighbours' extremes
+    /// as bounds. Its min/max switches keep a live limiter from converging at the bow
+    /// shock, so it is frozen once the residual stalls (`limiter_freeze`).
+    #[default]
+    #[serde(rename = "venkatakrishnan")]
+    Venkatakrishnan,
+    /// van Albada per face and variable ([`van_albada`]): a smooth blend of the
+    /// upwind and the central increment, nearly bounded by the two cells of the face.
+    #[serde(rename = "van-albada")]
+    VanAlbada,
+}
+
+impl LimiterKind {
+    /// The name used in case files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Venkatakrishnan => "venkatakrishnan",
+            Self::VanAlbada => "van-albada",
+        }
+    }
+}
+
+/// The van Albada increment of a face: δ = [(δ_c² + ε²) δ_u + (δ_u² + ε²) δ_c] /
+/// (δ_u² + δ_c² + 2ε²), the blend of the central increment δ_c and the upwind one
+/// δ_u = 2 δ_g − δ_c, δ_g = ∇q·(x_f − x_c) (the edge-based MUSCL form; van Albada,
+/// van Leer & Roberts, Astron. Astrophys. 108 (1982) 76–84). δ = δ_c where the two
+/// agree (second order on smooth fields), 0 where δ_u = 0 (at a captured shock the
+/// least-squares gradient of the cell ahead of it spans the jump, δ_g ≈ δ_c / 2), and
+/// for ε → 0 within (1 ± √2)/2 of δ_c whatever the gradient: with δ_c half the jump
+/// to the neighbour, the face state lies within −0.10 … 0.60 of the way to it.
+/// Smooth (no switch), hence not clipped at δ_u δ_c < 0.
+#[inline]
+fn van_albada(dg: f64, dc: f64, eps2: f64) -> f64 {
+    let du = 2.0 * dg - dc;
+    ((dc * dc + eps2) * du + (du * du + eps2) * dc) / (du * du + dc * dc + 2.0 * eps2)
+}
+
 /// The Venkatakrishnan limiter's constants: K, the reference length and the
 /// variable scales (ρ∞, V∞, V∞, V∞, p∞).
 #[derive(Debug, Clone, Copy)]
@@ -126,6 +170,13 @@ pub struct Limiter {
 }
 
 impl Limiter {
+    /// The threshold ε² = (K h / L_ref)³ q_ref² per variable of cell `c`.
+    #[inline]
+    fn eps2(&self, d: &Discretization, c: usize) -> [f64; 5] {
+        let s = (self.k * d.h[c] / self.l_ref).powi(3);
+        self.q_ref.map(|q| s * q * q)
+    }
+
     /// φ per variable of cell `c` with gradient `grad`.
     ///
     /// The minimum over the faces is taken without evaluating Φ at every face:
@@ -159,9 +210,9 @@ impl Limiter {
                 dm_max[v] = dm_max[v].max(dm);
             }
         }
-        let s = (self.k * d.h[c] / self.l_ref).powi(3);
+        let eps2 = self.eps2(d, c);
         std::array::from_fn(|v| {
-            let eps2 = s * self.q_ref[v] * self.q_ref[v];
+            let eps2 = eps2[v];
             let mut p = 1.0f64;
             if dm_max[v] > 0.0 {
                 p = p.min(venkat(dm_max[v], qmax[v] - qc[v], eps2));
@@ -174,26 +225,77 @@ impl Limiter {
     }
 }
 
-/// MUSCL face value of cell `c` at point `x`: q_c + φ ∇q·(x − x_c).
-#[inline]
-pub fn face_state(
-    mesh: &FluidMesh,
-    prim: &[Prim],
-    grad: &[[Vec3; 5]],
-    phi: &[[f64; 5]],
-    c: usize,
-    x: &Vec3,
-) -> Prim {
-    let r = x - mesh.cell_centroid[c];
-    let q = q_of(&prim[c]);
-    prim_of(&std::array::from_fn(|v| {
-        q[v] + phi[c][v] * grad[c][v].dot(&r)
-    }))
+/// The face states of one residual evaluation: first order, MUSCL with the
+/// Venkatakrishnan φ per cell, or van Albada per face.
+pub struct FaceStates<'a> {
+    pub mesh: &'a FluidMesh,
+    pub d: &'a Discretization,
+    pub prim: &'a [Prim],
+    pub ghost: &'a [Prim],
+    pub grad: &'a [[Vec3; 5]],
+    pub phi: &'a [[f64; 5]],
+    pub limiter: Limiter,
+    /// The limiter of the second-order reconstruction (None: first order).
+    pub kind: Option<LimiterKind>,
+}
+
+impl FaceStates<'_> {
+    /// The state of cell `c` on its face `f`.
+    #[inline]
+    pub fn state(&self, c: usize, f: usize) -> Prim {
+        let Some(kind) = self.kind else {
+            return self.prim[c];
+        };
+        let xc = self.mesh.cell_centroid[c];
+        let r = self.mesh.face_centroid[f] - xc;
+        let (qc, g) = (q_of(&self.prim[c]), &self.grad[c]);
+        prim_of(&match kind {
+            // MUSCL: q_c + φ ∇q·(x_f − x_c).
+            LimiterKind::Venkatakrishnan => {
+                std::array::from_fn(|v| qc[v] + self.phi[c][v] * g[v].dot(&r))
+            }
+            // q_c + δ ([`van_albada`]), δ_c = (q_n − q_c) (x_f − x_c)·d / |d|², d the
+            // step to the neighbour (or mirror ghost) across `f`.
+            LimiterKind::VanAlbada => {
+                let (mesh, d) = (self.mesh, self.d);
+                let dn = neighbour_centroid(mesh, &d.ghost_centroid, f, c, d.n_internal) - xc;
+                let share = r.dot(&dn) / dn.norm_squared();
+                let qn = q_of(across(mesh, d, self.prim, self.ghost, f, c));
+                let eps2 = self.limiter.eps2(d, c);
+                std::array::from_fn(|v| {
+                    qc[v] + van_albada(g[v].dot(&r), share * (qn[v] - qc[v]), eps2[v])
+                })
+            }
+        })
+    }
 }
 
 #[cfg(test)]
 mod tests {
-    use super::venkat;
+    use super::{van_albada, venkat};
+
+    /// The van Albada increment's properties that [`super::van_albada`] states, for
+    /// ε → 0: δ = δ_c on a linear field (δ_g = δ_c), 0 at a captured shock's upwind
+    /// cell (δ_g = δ_c / 2), and δ/δ_c within (1 ± √2)/2 for any δ_g, the bounds
+    /// taken at δ_u/δ_c = 1 ± √2.
+    #[test]
+    fn van_albada_is_exact_on_linear_fields_and_bounded_by_the_central_increment() {
+        let eps2 = 1e-30;
+        let (lo, hi) = ((1.0 - 2f64.sqrt()) / 2.0, (1.0 + 2f64.sqrt()) / 2.0);
+        for dc in [1.0f64, -0.3, 4e3] {
+            assert!((van_albada(dc, dc, eps2) - dc).abs() <= 1e-14 * dc.abs());
+            assert!(van_albada(0.5 * dc, dc, eps2).abs() <= 1e-14 * dc.abs());
+            for (t, bound) in [(1.0 + 2f64.sqrt(), hi), (1.0 - 2f64.sqrt(), lo)] {
+                let d = van_albada(0.5 * (t + 1.0) * dc, dc, eps2) / dc;
+                assert!((d - bound).abs() < 1e-12, "{d} against {bound}");
+            }
+            for i in 0..=4000 {
+                let dg = dc * (-50.0 + 100.0 * i as f64 / 4000.0);
+                let d = van_albada(dg, dc, eps2) / dc;
+                assert!(d >= lo - 1e-12 && d <= hi + 1e-12, "δ/δ_c = {d}");
+            }
+        }
+    }
 
     /// What [`super::Limiter::cell`] relies on: for fixed Δ₊ and ε², min(1, Φ) does
     /// not increase with Δ₋/Δ₊ ≥ 0, so its minimum over a cell's faces is its value

@@ -7,7 +7,7 @@ use rayon::prelude::*;
 use super::discretization::Discretization;
 use super::flux::FluxScheme;
 use super::gas::{Cons, Gas, Prim};
-use super::reconstruction::{face_state, gradients, limited_gradients, Limiter};
+use super::reconstruction::{gradients, limited_gradients, FaceStates, Limiter, LimiterKind};
 use super::shock_sensor::{cell_pressure_sensor, flux_face_sensor};
 use super::viscous::{add_viscous_fluxes, Transport, ViscousWorkspace};
 use crate::mesh::FluidMesh;
@@ -19,7 +19,8 @@ pub struct ResidualOptions {
     pub flux: FluxScheme,
     /// MUSCL reconstruction (else first order).
     pub second_order: bool,
-    /// Venkatakrishnan K.
+    /// The slope limiter and its K (the threshold ε² of both kinds).
+    pub limiter: LimiterKind,
     pub limiter_k: f64,
     /// Keep the limiter values φ of the previous evaluation (frozen limiter).
     pub freeze_limiter: bool,
@@ -120,13 +121,14 @@ pub fn residual(
     if opt.flux.uses_shock_sensor() && !frozen {
         cell_pressure_sensor(mesh, d, prim, &ws.ghost, &mut ws.shock_sensor);
     }
-    if opt.second_order && !frozen {
-        let v = opt.inf.vel.norm();
-        let limiter = Limiter {
-            k: opt.limiter_k,
-            l_ref: opt.l_ref,
-            q_ref: [opt.inf.rho, v, v, v, opt.inf.p],
-        };
+    let v = opt.inf.vel.norm();
+    let limiter = Limiter {
+        k: opt.limiter_k,
+        l_ref: opt.l_ref,
+        q_ref: [opt.inf.rho, v, v, v, opt.inf.p],
+    };
+    let venkatakrishnan = opt.limiter == LimiterKind::Venkatakrishnan;
+    if opt.second_order && venkatakrishnan && !frozen {
         limited_gradients(
             mesh,
             d,
@@ -139,15 +141,19 @@ pub fn residual(
     } else if opt.second_order || opt.viscous.is_some() {
         gradients(mesh, d, prim, &ws.ghost, &mut ws.grad);
     }
-    let (grad, phi, omega) = (&ws.grad, &ws.phi, &ws.shock_sensor);
+    let omega = &ws.shock_sensor;
     let sensor = |f: usize| flux_face_sensor(opt.flux, mesh, d, omega, f);
-    let rec = |c: usize, f: usize| -> Prim {
-        if opt.second_order {
-            face_state(mesh, prim, grad, phi, c, &mesh.face_centroid[f])
-        } else {
-            prim[c]
-        }
+    let faces = FaceStates {
+        mesh,
+        d,
+        prim,
+        ghost: &ws.ghost,
+        grad: &ws.grad,
+        phi: &ws.phi,
+        limiter,
+        kind: opt.second_order.then_some(opt.limiter),
     };
+    let rec = |c: usize, f: usize| faces.state(c, f);
     let (int_flux, bnd_flux) = ws.face_flux.split_at_mut(ni);
     let (int_lam, bnd_lam) = ws.face_lambda.split_at_mut(ni);
     let fallback_int: usize = int_flux

@@ -7,6 +7,7 @@ use super::bc::BoundaryKind;
 use super::flux::FluxScheme;
 use super::forces::ForceReference;
 use super::gas::{Gas, Prim};
+use super::reconstruction::LimiterKind;
 use super::viscous::{FlowModel, Transport};
 use crate::Vec3;
 
@@ -83,6 +84,9 @@ pub struct Numerics {
     /// the shock): Venkatakrishnan's K = 5, meant for unit-chord meshes, gives ε ≈ ½ V∞
     /// there, leaves the shock nearly unlimited and the AUSM-family fluxes oscillate.
     pub limiter_k: f64,
+    /// Venkatakrishnan (per cell, frozen once the residual stalls) or van Albada (per
+    /// face, differentiable).
+    pub limiter: LimiterKind,
     /// Freeze the limiter after this many second-order iterations (0: never), the
     /// usual cure for limiter "chatter" that stalls steady convergence.
     pub limiter_freeze: usize,
@@ -244,6 +248,7 @@ impl Default for Numerics {
             flux: FluxScheme::default(),
             order: 2,
             limiter_k: 0.3,
+            limiter: LimiterKind::default(),
             limiter_freeze: 100,
             limiter_freeze_drop: 1e-4,
             limiter_length: 1.0,

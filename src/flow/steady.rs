@@ -182,6 +182,7 @@ impl<'a> Problem<'a> {
         ResidualOptions {
             flux,
             second_order,
+            limiter: num.limiter,
             limiter_k: num.limiter_k,
             freeze_limiter: second_order && phases.limiter_frozen(num),
             l_ref: num.limiter_length,
