@@ -13,7 +13,7 @@ use std::path::Path;
 
 use aerorod::case::{Case, FlowSpec, MeshPreset};
 use aerorod::flow::FlowModel;
-use aerorod::flow::{solve, FlowResult, FlowState, LimiterKind, StopReason, TimeScheme};
+use aerorod::flow::{solve, FlowResult, FlowState, StopReason, TimeScheme};
 use aerorod::mesh::{rod_fluid_mesh, FluidMesh};
 use aerorod::problem::flow::flow_settings;
 use aerorod::problem::patches::PatchTable;
@@ -67,7 +67,7 @@ fn coarse_rod_converges_to_1e10_within_100_second_order_iterations() {
         r.iterations - start,
         r.residual_drop,
         r.wall_time_s,
-        r.forces.as_ref().map_or(f64::NAN, |f| f.coefficients.CD)
+        drag(&r)
     );
     assert_eq!(r.stop, StopReason::ResidualDrop);
     assert!(r.residual_drop <= 1e-10);
@@ -83,21 +83,19 @@ fn coarse_rod_converges_to_1e10_within_100_second_order_iterations() {
     let (seq, levels) = problem
         .solve_cold(&case, &mut |_| {})
         .expect("sequenced flow");
-    let cd =
-        |r: &aerorod::flow::FlowResult| r.forces.as_ref().map_or(f64::NAN, |f| f.coefficients.CD);
     eprintln!(
         "rod coarse, grid-sequenced: {} iterations after {:?}, drop {:.2e}, CD {:.12} (cold {:.12})",
         seq.iterations,
         levels,
         seq.residual_drop,
-        cd(&seq),
-        cd(&r)
+        drag(&seq),
+        drag(&r)
     );
     assert_eq!(levels.len(), 1);
     assert_eq!(levels[0].cells * 8, mesh.n_cells());
     assert_eq!(seq.stop, StopReason::ResidualDrop);
     assert!(seq.iterations <= 100);
-    assert!((cd(&seq) - cd(&r)).abs() < 1e-8);
+    assert!((drag(&seq) - drag(&r)).abs() < 1e-8);
 }
 
 /// GMRES restarts (`newton_krylov_restarts`) give back the Newton steps a short
@@ -120,8 +118,6 @@ fn krylov_restarts_recover_a_truncated_newton_step() {
         problem.solve_cold(&case, &mut |_| {}).expect("flow").0
     };
     let (short, restarted) = (solve_with(0), solve_with(4));
-    let cd =
-        |r: &aerorod::flow::FlowResult| r.forces.as_ref().map_or(f64::NAN, |f| f.coefficients.CD);
     eprintln!(
         "Krylov dim 8: {} iterations ({:.1e}) unrestarted, {} ({:.1e}) with 4 restarts",
         short.iterations, short.residual_drop, restarted.iterations, restarted.residual_drop
@@ -129,7 +125,7 @@ fn krylov_restarts_recover_a_truncated_newton_step() {
     assert_eq!(restarted.stop, StopReason::ResidualDrop);
     assert!(restarted.iterations < short.iterations);
     if short.stop == StopReason::ResidualDrop {
-        assert!((cd(&short) - cd(&restarted)).abs() < 1e-7);
+        assert!((drag(&short) - drag(&restarted)).abs() < 1e-7);
     }
 }
 
@@ -153,11 +149,8 @@ fn converged_at_second_order(
     let (r, _) = problem.solve_cold(&case, &mut |_| {}).expect("flow");
     let cd = drag(&r);
     eprintln!(
-        "{flux} coarse ({} limiter, CFL growth {:?}): {} iterations, drop {:.2e}, CD {cd:.12}",
-        case.spec.flow.limiter.name(),
-        case.spec.flow.cfl_growth,
-        r.iterations,
-        r.residual_drop
+        "{flux} coarse (CFL growth {:?}): {} iterations, drop {:.2e}, CD {cd:.12}",
+        case.spec.flow.cfl_growth, r.iterations, r.residual_drop
     );
     assert_eq!(r.stop, StopReason::ResidualDrop);
     assert!(within_independent_bounds(cd), "C_D = {cd}");
@@ -172,38 +165,22 @@ fn assert_converges_at_second_order(flux: aerorod::flow::FluxScheme, max_iterati
     converged_at_second_order(flux, max_iterations, |_| {});
 }
 
-/// SLAU2 with the van Albada limiter, live throughout (differentiable, nothing to
-/// freeze): within 100 iterations on the rod's mesh after the sequencing level
-/// (measured: 77 with `cfl_growth = 1.5`, 83 with 2), and two paths (the two CFL growths) land on one
-/// discrete solution. With the Venkatakrishnan limiter, frozen wherever its
-/// transient stood, SLAU2's converged C_D moved by up to 4e-4 relative between
-/// paths; here the two differ by 4e-11 (measured), and 1e-8 relative is asked, the
-/// room a 1e-10 residual leaves.
+/// SLAU2 with its defaults (Newton, the van Albada limiter, live throughout:
+/// differentiable, nothing to freeze; `cfl_growth` 1.5) within 100 iterations on the
+/// rod's mesh after the sequencing level (measured: 77; 83 with `cfl_growth = 2`),
+/// and two paths (the two CFL growths) land on one discrete solution. With the
+/// Venkatakrishnan limiter, frozen wherever its transient stood, SLAU2 took 197
+/// iterations and its converged C_D moved by up to 4e-4 relative between paths;
+/// here the two differ by 2e-11 (measured), and 1e-8 relative is asked, the room a
+/// 1e-10 residual leaves. About a minute on 2 cores.
 #[test]
-fn slau2_with_van_albada_converges_to_one_answer_whatever_the_path() {
-    let with_growth = |growth: f64| {
-        move |f: &mut FlowSpec| {
-            f.limiter = LimiterKind::VanAlbada;
-            f.cfl_growth = Some(growth);
-        }
-    };
+fn slau2_converges_within_100_iterations_to_one_answer_whatever_the_path() {
     let slau2 = aerorod::flow::FluxScheme::Slau2;
     // The cap applies to the 3 780-cell sequencing level too (195 iterations).
-    let a = converged_at_second_order(slau2, 250, with_growth(1.5));
-    let b = converged_at_second_order(slau2, 250, with_growth(2.0));
+    let a = converged_at_second_order(slau2, 250, |_| {});
+    let b = converged_at_second_order(slau2, 250, |f| f.cfl_growth = Some(2.0));
     assert!(a.iterations <= 100, "{} iterations", a.iterations);
     assert!(((drag(&a) - drag(&b)) / drag(&a)).abs() < 1e-8);
-}
-
-/// SLAU2, the least dissipative AUSM-family flux here, converges once a failed
-/// linear solve cuts the CFL (it stalled at 4.5e-4 at CFL 10⁶ before). Measured:
-/// 147 iterations to 4.9e-11 (after 201 on the 3 780-cell level), C_D 1.25281
-/// (1.25226–1.25281 in runs with other CFL histories). About a minute on 2 cores:
-/// `--ignored`.
-#[test]
-#[ignore]
-fn slau2_coarse_rod_converges_at_second_order() {
-    assert_converges_at_second_order(aerorod::flow::FluxScheme::Slau2, 250);
 }
 
 /// HLLC with its anti-diffusion control converges (plain HLLC limit-cycled at the

@@ -6,7 +6,7 @@ mod common;
 use std::path::Path;
 
 use aerorod::case::{BoundaryKind, Case, FlowSpec};
-use aerorod::flow::{Coefficients, FluxScheme, Numerics};
+use aerorod::flow::{Coefficients, FluxScheme, LimiterKind, Numerics};
 use aerorod::io::outdir::{prepare, OutDirError, OutputLock};
 use aerorod::problem::beam::solve;
 use aerorod::problem::flow::xcp_or_null;
@@ -96,7 +96,12 @@ fn a_minimal_case_gets_the_documented_flow_defaults() {
         ..FlowSpec::default()
     }
     .numerics(1.0);
-    assert_eq!(slau2.cfl_growth, 1.1, "SLAU2 keeps 1.1");
+    assert_eq!(
+        (slau2.cfl_growth, slau2.limiter),
+        (1.5, LimiterKind::VanAlbada),
+        "SLAU2 with Newton: van Albada, growth 1.5"
+    );
+    assert_eq!(resolved.limiter, LimiterKind::Venkatakrishnan);
     let viscous = FlowSpec {
         model: aerorod::flow::FlowModel::RansSa,
         ..FlowSpec::default()

@@ -5,7 +5,7 @@
 //! [flow]
 //! flux = "rusanov"          # rusanov (default) | slau2 | ausm+up | hllc
 //! order = 2                 # 1 | 2 (MUSCL)
-//! limiter = "venkatakrishnan"  # venkatakrishnan (default) | van-albada
+//! limiter = "venkatakrishnan"  # venkatakrishnan | van-albada (default: by flux)
 //! time_scheme = "newton"    # newton | lu-sgs | gmres | rk4
 //! cfl = 50.0                # CFL cap of the ramp
 //! residual_drop = 1e-6
@@ -33,7 +33,8 @@ pub struct FlowSpec {
     /// CFL cap of the implicit schemes.
     pub cfl: f64,
     /// Initial CFL and its growth factor per iteration (≥ 1; default 2 for Newton
-    /// with `rusanov` or `hllc`, 1.5 for the viscous models, 1.1 otherwise:
+    /// with `rusanov` or `hllc`, 1.5 for Newton with `slau2` and for the viscous
+    /// models, 1.1 otherwise:
     /// [`Numerics::default_cfl_growth`]).
     pub cfl_start: f64,
     pub cfl_growth: Option<f64>,
@@ -41,8 +42,9 @@ pub struct FlowSpec {
     pub cfl_explicit: f64,
     /// Venkatakrishnan limiter K; the threshold uses the mean rod diameter as length.
     pub limiter_k: f64,
-    /// `venkatakrishnan` (default) or `van-albada`.
-    pub limiter: LimiterKind,
+    /// `venkatakrishnan` or `van-albada` (default [`Numerics::default_limiter`]:
+    /// van Albada for Newton with `slau2`, Venkatakrishnan otherwise).
+    pub limiter: Option<LimiterKind>,
     /// Freeze the limiter after this many second-order iterations (0: never; default
     /// 100, 150 for the viscous models) …
     pub limiter_freeze: Option<usize>,
@@ -116,7 +118,7 @@ impl Default for FlowSpec {
             cfl_growth: None,
             cfl_explicit: n.cfl_explicit,
             limiter_k: n.limiter_k,
-            limiter: n.limiter,
+            limiter: None,
             limiter_freeze: None,
             limiter_freeze_drop: n.limiter_freeze_drop,
             sgs_sweeps: n.sgs_sweeps,
@@ -162,7 +164,7 @@ impl FlowSpec {
             flux: self.flux,
             order: self.order,
             limiter_k: self.limiter_k,
-            limiter: self.limiter,
+            limiter: self.limiter.unwrap_or(base.limiter),
             limiter_freeze: self.limiter_freeze.unwrap_or(base.limiter_freeze),
             limiter_freeze_drop: self.limiter_freeze_drop,
             limiter_length,

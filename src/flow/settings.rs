@@ -178,14 +178,34 @@ impl Numerics {
     /// with Rusanov or HLLC, 1.1 otherwise. Coarse paper rod, second order, to
     /// 1e-10, 1.1 → 2: Rusanov 53 → 38 iterations (177 → 154 Krylov steps, 4.3 →
     /// 2.8 s, C_D the same to 10 digits), HLLC 115 → 92; but SLAU2 147 → 329 and
-    /// AUSM+-up stalled at 3.2e-5, so they keep 1.1. Medium rod (Rusanov, to 1e-8):
+    /// AUSM+-up stalled at 3.2e-5, so they keep 1.1. SLAU2 with its default van
+    /// Albada limiter ([`Self::default_limiter`]): 136 iterations at 1.1, 77 at 1.5,
+    /// 83 at 2 (to one C_D), so it takes 1.5. Medium rod (Rusanov, to 1e-8):
     /// 58 → 47 iterations, 198 → 213 steps, the same wall time back to back
     /// (docs/flow.md, *The CFL growth*). The case reader applies it; a `Numerics`
     /// built in code keeps [`Default`]'s 1.1 unless it sets `cfl_growth`.
     pub fn default_cfl_growth(flux: FluxScheme, scheme: TimeScheme) -> f64 {
         match (scheme, flux) {
             (TimeScheme::Newton, FluxScheme::Rusanov | FluxScheme::Hllc) => 2.0,
+            (TimeScheme::Newton, FluxScheme::Slau2) => 1.5,
             _ => Self::CFL_GROWTH,
+        }
+    }
+
+    /// The slope limiter when the case gives none (`limiter`): van Albada for Newton
+    /// with SLAU2, Venkatakrishnan otherwise. SLAU2 converges with the
+    /// Venkatakrishnan limiter only once it is frozen, to a C_D that moved by up to
+    /// 4e-4 between paths (197 iterations on the coarse rod), and it failed on the
+    /// medium rod; with the differentiable van Albada limiter, live throughout, it
+    /// takes 77 iterations (`cfl_growth` 1.5) to one C_D, and the medium rod
+    /// reaches 1e-5 (docs/flow.md, *The van Albada limiter*). The other fluxes do
+    /// better with Venkatakrishnan: Rusanov 35 against 36 iterations with a coarse
+    /// C_D 0.8 % further from the fine one, AUSM+-up 86 against 96, and HLLC, whose
+    /// live shock sensor then stalls, 91 against a stall at 7e-4.
+    pub fn default_limiter(flux: FluxScheme, scheme: TimeScheme) -> LimiterKind {
+        match (scheme, flux) {
+            (TimeScheme::Newton, FluxScheme::Slau2) => LimiterKind::VanAlbada,
+            _ => LimiterKind::Venkatakrishnan,
         }
     }
 
@@ -211,9 +231,10 @@ impl Numerics {
     }
 
     /// The defaults of the Euler model for a flux and time scheme: [`Default`] with
-    /// the CFL growth and the per-cell update limit of that pair.
+    /// the limiter, the CFL growth and the per-cell update limit of that pair.
     pub fn euler_defaults(flux: FluxScheme, scheme: TimeScheme) -> Self {
         Self {
+            limiter: Self::default_limiter(flux, scheme),
             cfl_growth: Self::default_cfl_growth(flux, scheme),
             max_relative_update: Self::default_max_relative_update(flux, scheme),
             ..Self::default()
