@@ -46,10 +46,9 @@ pub enum FluxScheme {
     #[serde(rename = "rusanov")]
     Rusanov,
     /// SLAU2 (Kitamura & Shima, JCP 245 (2013) 62–83): AUSM family, carbuncle-free at
-    /// strong bow shocks, no tunable constants. Converges at first order and, with
-    /// Newton, at second order on the coarse rod (1e-10), where AUSM+-up and HLLC
-    /// limit-cycle; on the medium rod its second-order start-up limit-cycles at the
-    /// bow shock (residual ≈ 4e-2) and Newton does not converge it (docs/flow.md).
+    /// strong bow shocks, no tunable constants. With Newton and its default van
+    /// Albada limiter it converges the coarse rod to 1e-10 in 77 iterations; on the
+    /// medium rod it holds a residual drop of 1–3e-5 (docs/flow.md).
     #[serde(rename = "slau2")]
     Slau2,
 }
