@@ -42,7 +42,7 @@ pub fn run(args: &FlowArgs) -> Result<()> {
     let (mesh, settings, fluid) = (problem.mesh(), &problem.settings, &problem.fluid);
     let (pool, threads) = thread_pool(&case)?;
     emit(&format!(
-        "Flow around {} ({}, {} cells, {} threads): M {} at alpha {} deg, flux {}, order {}\n",
+        "Flow around {} ({}, {} cells, {} threads): M {} at alpha {} deg, flux {}, order {}{}\n",
         case.name(),
         fluid.source,
         mesh.n_cells(),
@@ -50,7 +50,12 @@ pub fn run(args: &FlowArgs) -> Result<()> {
         case.spec.freestream.mach,
         case.spec.freestream.angle_of_attack_deg,
         settings.numerics.flux,
-        settings.numerics.order
+        settings.numerics.order,
+        if settings.numerics.order == 2 {
+            format!(", {} limiter", settings.numerics.limiter.name())
+        } else {
+            String::new()
+        }
     ))?;
     let bar = ProgressBar::new(settings.numerics.max_iterations as u64);
     bar.set_style(
