@@ -161,10 +161,6 @@ fn drag(r: &FlowResult) -> f64 {
     r.forces.as_ref().map_or(f64::NAN, |f| f.coefficients.CD)
 }
 
-fn assert_converges_at_second_order(flux: aerorod::flow::FluxScheme, max_iterations: usize) {
-    converged_at_second_order(flux, max_iterations, |_| {});
-}
-
 /// SLAU2 with its defaults (Newton, the van Albada limiter, live throughout:
 /// differentiable, nothing to freeze; `cfl_growth` 1.5) within 100 iterations on the
 /// rod's mesh after the sequencing level (measured: 77; 83 with `cfl_growth = 2`),
@@ -189,7 +185,7 @@ fn slau2_converges_within_100_iterations_to_one_answer_whatever_the_path() {
 /// cores; a limit cycle runs to the cap.
 #[test]
 fn hllc_coarse_rod_converges_at_second_order() {
-    assert_converges_at_second_order(aerorod::flow::FluxScheme::Hllc, 300);
+    converged_at_second_order(aerorod::flow::FluxScheme::Hllc, 300, |_| {});
 }
 
 /// Grid sequencing is for the Euler model: a viscous case on the same built-in

@@ -40,7 +40,8 @@ pub struct FlowSpec {
     pub cfl_growth: Option<f64>,
     /// CFL of the explicit RK4 scheme.
     pub cfl_explicit: f64,
-    /// Venkatakrishnan limiter K; the threshold uses the mean rod diameter as length.
+    /// Limiter K of the threshold ε² of either limiter; it uses the mean rod
+    /// diameter as length.
     pub limiter_k: f64,
     /// `venkatakrishnan` or `van-albada` (default [`Numerics::default_limiter`]:
     /// van Albada for Newton with `slau2`, Venkatakrishnan otherwise).

@@ -200,7 +200,7 @@ impl Numerics {
     /// takes 77 iterations (`cfl_growth` 1.5) to one C_D, and the medium rod
     /// reaches 1e-5 (docs/flow.md, *The van Albada limiter*). The other fluxes do
     /// better with Venkatakrishnan: Rusanov 35 against 36 iterations with a coarse
-    /// C_D 0.8 % further from the fine one, AUSM+-up 86 against 96, and HLLC, whose
+    /// C_D 1.8 % below the fine one against 2.5 %, AUSM+-up 86 against 96, and HLLC, whose
     /// live shock sensor then stalls, 91 against a stall at 7e-4.
     pub fn default_limiter(flux: FluxScheme, scheme: TimeScheme) -> LimiterKind {
         match (scheme, flux) {
