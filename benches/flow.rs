@@ -168,6 +168,7 @@ fn newton_parts(
             d,
             &p.gas,
             o.flux,
+            0.0,
             &o.inf,
             o.mach_inf,
             &scale,

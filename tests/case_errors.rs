@@ -176,6 +176,12 @@ fn malformed_cases_fail_with_one_message_naming_the_key() {
             &["flow.wall_temperature", "positive"],
         ),
         (
+            "preconditioner_blend_above_one",
+            "max_iterations = 500",
+            "max_iterations = 500\npreconditioner_blend = 1.5",
+            &["flow.preconditioner_blend", "[0, 1]"],
+        ),
+        (
             "target_y_plus_zero",
             "preset = \"coarse\"",
             "preset = \"coarse\"\ntarget_y_plus = 0.0",

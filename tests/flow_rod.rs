@@ -11,7 +11,7 @@
 
 use std::path::Path;
 
-use aerorod::case::{Case, FlowSpec, MeshPreset};
+use aerorod::case::{Case, MeshPreset};
 use aerorod::flow::FlowModel;
 use aerorod::flow::{solve, FlowResult, FlowState, StopReason, TimeScheme};
 use aerorod::mesh::{rod_fluid_mesh, FluidMesh};
@@ -130,27 +130,30 @@ fn krylov_restarts_recover_a_truncated_newton_step() {
 }
 
 /// `flux` converges the coarse rod's second-order equations to 1e-10 from the
-/// grid-sequenced start within `max_iterations`, with the case's `[flow]` changed by
-/// `adjust`, to a C_D inside the independent bounds (with the Venkatakrishnan
+/// grid-sequenced start within `max_iterations`, with the case changed by `adjust`
+/// (its `[flow]` or its mesh preset), to a C_D inside the independent bounds (with the Venkatakrishnan
 /// limiter the low-dissipation fluxes' C_D depends on where the limiter froze, so it
 /// is not checked to a digit here).
 fn converged_at_second_order(
     flux: aerorod::flow::FluxScheme,
     max_iterations: usize,
-    adjust: impl Fn(&mut FlowSpec),
+    adjust: impl Fn(&mut Case),
 ) -> FlowResult {
     let (mut case, _) = coarse();
     case.spec.flow.flux = flux;
     case.spec.flow.residual_drop = 1e-10;
     case.spec.flow.cd_tolerance = 0.0;
     case.spec.flow.max_iterations = max_iterations;
-    adjust(&mut case.spec.flow);
+    adjust(&mut case);
     let problem = FlowProblem::new(&case).expect("flow problem");
     let (r, _) = problem.solve_cold(&case, &mut |_| {}).expect("flow");
     let cd = drag(&r);
     eprintln!(
-        "{flux} coarse (CFL growth {:?}): {} iterations, drop {:.2e}, CD {cd:.12}",
-        case.spec.flow.cfl_growth, r.iterations, r.residual_drop
+        "{flux} {} (CFL growth {:?}): {} iterations, drop {:.2e}, CD {cd:.12}",
+        case.spec.mesh.preset.name(),
+        case.spec.flow.cfl_growth,
+        r.iterations,
+        r.residual_drop
     );
     assert_eq!(r.stop, StopReason::ResidualDrop);
     assert!(within_independent_bounds(cd), "C_D = {cd}");
@@ -163,20 +166,36 @@ fn drag(r: &FlowResult) -> f64 {
 
 /// SLAU2 with its defaults (Newton, the van Albada limiter, live throughout:
 /// differentiable, nothing to freeze; `cfl_growth` 1.5) within 100 iterations on the
-/// rod's mesh after the sequencing level (measured: 77; 83 with `cfl_growth = 2`),
+/// rod's mesh after the sequencing level (measured: 77; 75 with `cfl_growth = 2`),
 /// and two paths (the two CFL growths) land on one discrete solution. With the
 /// Venkatakrishnan limiter, frozen wherever its transient stood, SLAU2 took 197
 /// iterations and its converged C_D moved by up to 4e-4 relative between paths;
-/// here the two differ by 2e-11 (measured), and 1e-8 relative is asked, the room a
+/// here the two differ by 4e-12 (measured), and 1e-8 relative is asked, the room a
 /// 1e-10 residual leaves. About a minute on 2 cores.
 #[test]
 fn slau2_converges_within_100_iterations_to_one_answer_whatever_the_path() {
     let slau2 = aerorod::flow::FluxScheme::Slau2;
     // The cap applies to the 3 780-cell sequencing level too (195 iterations).
     let a = converged_at_second_order(slau2, 250, |_| {});
-    let b = converged_at_second_order(slau2, 250, |f| f.cfl_growth = Some(2.0));
+    let b = converged_at_second_order(slau2, 250, |c| c.spec.flow.cfl_growth = Some(2.0));
     assert!(a.iterations <= 100, "{} iterations", a.iterations);
     assert!(((drag(&a) - drag(&b)) / drag(&a)).abs() < 1e-8);
+}
+
+/// SLAU2 with its defaults converges the medium rod (241 920 cells) to 1e-8 within
+/// 150 iterations after the sequencing levels (the medium acceptance of the default
+/// flux, asked here of the least dissipative one). Measured: 107 iterations, 471
+/// Krylov steps, 118 s on 2 cores, C_D 1.2577166; with the ILU(0) of SLAU2's own
+/// Jacobian as the preconditioner (`preconditioner_blend = 0`) 466 iterations, and
+/// before the positivity guard of its face values a stall at 1–3e-5.
+#[test]
+#[ignore = "study: the medium rod, 2–4 minutes on 2 cores"]
+fn slau2_converges_the_medium_rod_within_150_iterations() {
+    let r = converged_at_second_order(aerorod::flow::FluxScheme::Slau2, 300, |c| {
+        c.spec.mesh.preset = MeshPreset::Medium;
+        c.spec.flow.residual_drop = 1e-8;
+    });
+    assert!(r.iterations <= 150, "{} iterations", r.iterations);
 }
 
 /// HLLC with its anti-diffusion control converges (plain HLLC limit-cycled at the

@@ -97,11 +97,15 @@ fn a_minimal_case_gets_the_documented_flow_defaults() {
     }
     .numerics(1.0);
     assert_eq!(
-        (slau2.cfl_growth, slau2.limiter),
-        (1.5, LimiterKind::VanAlbada),
-        "SLAU2 with Newton: van Albada, growth 1.5"
+        (slau2.cfl_growth, slau2.limiter, slau2.preconditioner_blend),
+        (1.5, LimiterKind::VanAlbada, 0.5),
+        "SLAU2 with Newton: van Albada, growth 1.5, half Rusanov's Jacobian"
     );
     assert_eq!(resolved.limiter, LimiterKind::Venkatakrishnan);
+    assert_eq!(
+        resolved.preconditioner_blend, 0.0,
+        "Rusanov: its own Jacobian"
+    );
     let viscous = FlowSpec {
         model: aerorod::flow::FlowModel::RansSa,
         ..FlowSpec::default()

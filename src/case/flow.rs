@@ -51,6 +51,10 @@ pub struct FlowSpec {
     pub limiter_freeze: Option<usize>,
     /// … or once the residual has stalled below this drop (0: never).
     pub limiter_freeze_drop: f64,
+    /// Newton: the fraction (0 … 1) of the first-order Rusanov Jacobian blended
+    /// into the preconditioner's (default [`Numerics::default_preconditioner_blend`]:
+    /// ½ for `slau2`, 0 otherwise).
+    pub preconditioner_blend: Option<f64>,
     /// Symmetric Gauss–Seidel sweeps per LU-SGS step.
     pub sgs_sweeps: usize,
     /// GMRES Krylov dimension and relative tolerance.
@@ -122,6 +126,7 @@ impl Default for FlowSpec {
             limiter: None,
             limiter_freeze: None,
             limiter_freeze_drop: n.limiter_freeze_drop,
+            preconditioner_blend: None,
             sgs_sweeps: n.sgs_sweeps,
             krylov_dim: n.krylov_dim,
             krylov_tol: n.krylov_tol,
@@ -169,6 +174,9 @@ impl FlowSpec {
             limiter_freeze: self.limiter_freeze.unwrap_or(base.limiter_freeze),
             limiter_freeze_drop: self.limiter_freeze_drop,
             limiter_length,
+            preconditioner_blend: self
+                .preconditioner_blend
+                .unwrap_or(base.preconditioner_blend),
             time_scheme: self.time_scheme,
             cfl_start: self.cfl_start,
             cfl_growth: self.cfl_growth.unwrap_or(base.cfl_growth),
@@ -219,6 +227,12 @@ pub(super) fn validate_flow(f: &FlowSpec) -> Result<(), (String, String)> {
     }
     if let Some(c) = f.newton_cfl.filter(|c| !(c.is_finite() && *c > 0.0)) {
         return bad("newton_cfl", format!("must be a positive number (got {c})"));
+    }
+    if let Some(b) = f.preconditioner_blend.filter(|b| !(0.0..=1.0).contains(b)) {
+        return bad(
+            "preconditioner_blend",
+            format!("must lie in [0, 1] (got {b})"),
+        );
     }
     if let Some(g) = f.cfl_growth.filter(|g| !(g.is_finite() && *g >= 1.0)) {
         return bad("cfl_growth", format!("must be >= 1 (got {g})"));

@@ -267,6 +267,7 @@ fn summary(
             "cfl_max": n.cfl_max,
             "limiter_k": n.limiter_k,
             "limiter": n.limiter.name(),
+            "preconditioner_blend": n.preconditioner_blend,
         },
     })
 }

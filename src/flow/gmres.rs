@@ -24,6 +24,7 @@ use super::discretization::Discretization;
 use super::gas::{Cons, Gas};
 use super::residual::{residual, ResidualOptions, Workspace};
 use crate::mesh::FluidMesh;
+use crate::Vec3;
 
 /// A basis vector's entry for one cell (single precision).
 type StoredCons = [f32; 5];
@@ -277,9 +278,10 @@ impl Krylov {
     fn apply(&mut self, s: &NewtonSystem, ws: &mut Workspace) {
         let z = &self.z;
         // ε: 1e-7 of the free-stream scales, but never more than 1e-3 of the local
-        // density or total energy (near-vacuum cells must stay physical); the
-        // largest scaled |z| and the smallest U/|z| in one pass.
-        let ratio = |u: f64, z: f64| if z != 0.0 { u / z.abs() } else { f64::INFINITY };
+        // density, total energy or pressure (near-vacuum cells must stay physical,
+        // else the perturbed residual falls back to first order there, a switch
+        // inside the difference); the largest scaled |z| and the smallest
+        // U/|z| in one pass.
         let (zmax, local) = z
             .par_iter()
             .zip(s.u.par_iter())
@@ -287,7 +289,7 @@ impl Krylov {
                 let zmax = (0..5)
                     .map(|k| (z[k] / s.scale[k]).abs())
                     .fold(0.0, f64::max);
-                (zmax, ratio(u[0], z[0]).min(ratio(u[4], z[4])))
+                (zmax, headroom(s.gas, u, z))
             })
             .reduce(|| (0.0, f64::INFINITY), |a, b| (a.0.max(b.0), a.1.min(b.1)));
         if zmax == 0.0 {
@@ -307,9 +309,67 @@ impl Krylov {
     }
 }
 
+/// The step along z, per unit of the relative change allowed, that changes ρ, ρE
+/// and p of state u by at most their own values and the velocity by at most the
+/// sound speed a: min(ρ/|z_ρ|, ρE/|z_E|, p/|dp|, a/|du|), with the linearised
+/// changes du = (z_m − u z_ρ)/ρ and dp = (γ−1)(z_E − u·z_m + ½|u|² z_ρ). The bound
+/// on du keeps the quadratic term of p(u + εz), (γ−1) ρ ε²|du|²/2, below
+/// (γ−1)γ/2 · 10⁻⁶ p ≈ 3·10⁻⁷ p at the ε|du| ≤ 10⁻³ a the caller allows.
+fn headroom(gas: &Gas, u: &Cons, z: &Cons) -> f64 {
+    let ratio = |u: f64, z: f64| if z != 0.0 { u / z.abs() } else { f64::INFINITY };
+    let conserved = ratio(u[0], z[0]).min(ratio(u[4], z[4]));
+    let w = gas.to_prim(u);
+    if !w.is_physical() {
+        return conserved;
+    }
+    let zm = Vec3::new(z[1], z[2], z[3]);
+    let du = (zm - w.vel * z[0]) / w.rho;
+    let dp = (gas.gamma - 1.0) * (z[4] - w.vel.dot(&zm) + 0.5 * w.vel.norm_squared() * z[0]);
+    let a = (gas.gamma * w.p / w.rho).sqrt();
+    conserved.min(ratio(w.p, dp)).min(ratio(a, du.norm()))
+}
+
 /// v = a w, rounded to the basis' single precision.
 fn store_scaled(v: &mut [StoredCons], w: &[Cons], a: f64) {
     v.par_iter_mut()
         .zip(w.par_iter())
         .for_each(|(v, w)| *v = w.map(|x| (x * a) as f32));
+}
+
+#[cfg(test)]
+mod tests {
+    use super::headroom;
+    use crate::flow::gas::{Gas, Prim};
+    use crate::Vec3;
+
+    /// [`super::headroom`]: with ε = 10⁻³ × the headroom, as the products take it,
+    /// the perturbed state keeps ρ, ρE and p within 0.2 % of their values for any
+    /// direction z, at a near-vacuum cell where p is 4·10⁻⁴ of ρE (the 1 Pa cell at
+    /// 1 500 m/s of the medium rod's rim) as at a free-stream one.
+    #[test]
+    fn a_step_within_the_headroom_keeps_the_state_physical() {
+        let gas = Gas::new(1.4, 287.0);
+        let states = [
+            (0.0058, Vec3::new(-1488.7, -77.8, 464.8), 1.12),
+            (0.41, Vec3::new(0.0, 0.0, 1650.0), 2.4e4),
+        ];
+        for (rho, vel, p) in states {
+            let u = gas.to_cons(&Prim { rho, vel, p });
+            for k in 0..200 {
+                // Directions of every sign pattern and scale mix.
+                let z: [f64; 5] = std::array::from_fn(|j| {
+                    let t = ((k * 7 + j * 13) % 23) as f64 / 11.0 - 1.0;
+                    t * u[j].abs().max(1.0) * 10f64.powi((k % 5) as i32 - 2)
+                });
+                let eps = 1e-3 * headroom(&gas, &u, &z);
+                let w = gas.to_prim(&std::array::from_fn(|j| u[j] + eps * z[j]));
+                assert!(
+                    (w.rho / rho - 1.0).abs() <= 2e-3 && (w.p / p - 1.0).abs() <= 2e-3,
+                    "z {z:?}: ρ {} p {}",
+                    w.rho,
+                    w.p
+                );
+            }
+        }
+    }
 }

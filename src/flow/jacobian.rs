@@ -111,7 +111,9 @@ impl BlockMatrix {
         self.diag.len()
     }
 
-    /// Assembles V/Δt + ∂R₁/∂U at `u` for `flux`: `time_diag[i]` = V_i/Δt_i,
+    /// Assembles V/Δt + ∂R₁/∂U at `u` for `flux`, its internal faces' blocks blended
+    /// with Rusanov's by the fraction `rusanov_share` (0: the flux's own; see
+    /// [`super::Numerics::preconditioner_blend`]): `time_diag[i]` = V_i/Δt_i,
     /// `omega` the cells' shock sensor (held fixed: the anti-diffusion control). With
     /// `viscous_kappa` (per face, viscous models) it adds the thin-layer diffusion
     /// approximation of the viscous flux Jacobian, F_v,f ≈ −κ_f D (U_j − U_i) out of
@@ -125,6 +127,7 @@ impl BlockMatrix {
         d: &Discretization,
         gas: &Gas,
         flux: FluxScheme,
+        rusanov_share: f64,
         inf: &Prim,
         mach_inf: f64,
         scale: &[f64; 5],
@@ -138,6 +141,7 @@ impl BlockMatrix {
         let face = FaceFlux {
             gas,
             flux,
+            rusanov_share,
             inf,
             mach_inf,
             scale,
@@ -208,6 +212,8 @@ impl BlockMatrix {
 struct FaceFlux<'a> {
     gas: &'a Gas,
     flux: FluxScheme,
+    /// The fraction of Rusanov's blocks in an internal face's (0 … 1).
+    rusanov_share: f64,
     inf: &'a Prim,
     mach_inf: f64,
     scale: &'a [f64; 5],
@@ -232,18 +238,26 @@ impl FaceFlux<'_> {
 
     /// [∂F̂/∂U_L, ∂F̂/∂U_R] of an internal face: exact for Rusanov
     /// ([`super::flux::rusanov_jacobians`]), else by differences (each side's
-    /// primitive state and the unperturbed flux computed once).
+    /// primitive state and the unperturbed flux computed once), blended with
+    /// Rusanov's as (1 − s) J + s J_Rusanov, s = `rusanov_share`.
     fn internal(&self, ul: &Cons, ur: &Cons, n: &crate::Vec3, omega: f64) -> [Block; 2] {
         let (l, r) = (self.gas.to_prim(ul), self.gas.to_prim(ur));
+        let rusanov = || super::flux::rusanov_jacobians(self.gas, &l, &r, n);
         if self.flux == FluxScheme::Rusanov {
-            return super::flux::rusanov_jacobians(self.gas, &l, &r, n);
+            return rusanov();
         }
         let f = |a: &Prim, b: &Prim| self.flux.flux(self.gas, a, b, n, self.mach_inf, omega);
         let f0 = Vec5::from(f(&l, &r));
-        [
+        let own = [
             self.columns(ul, f0, |x| f(&self.gas.to_prim(x), &r)),
             self.columns(ur, f0, |x| f(&l, &self.gas.to_prim(x))),
-        ]
+        ];
+        let s = self.rusanov_share;
+        if s == 0.0 {
+            return own;
+        }
+        let [jl, jr] = rusanov();
+        [own[0] * (1.0 - s) + jl * s, own[1] * (1.0 - s) + jr * s]
     }
 
     /// d F̂(U, G(U))/dU of a boundary face with condition `bc`.

@@ -127,6 +127,7 @@ impl Stepper for NewtonStepper {
             cx.disc,
             cx.gas,
             o.flux,
+            cx.num.preconditioner_blend,
             &o.inf,
             o.mach_inf,
             &cx.u_scale,

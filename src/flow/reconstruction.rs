@@ -160,6 +160,30 @@ fn van_albada(dg: f64, dc: f64, eps2: f64) -> f64 {
     ((dc * dc + eps2) * du + (du * du + eps2) * dc) / (du * du + dc * dc + 2.0 * eps2)
 }
 
+/// The face value q_c + δ of a positive cell value q_c, kept above q_c/2 smoothly:
+/// q_c + δ where δ ≥ 0, q_c − m g(−δ/m) with m = q_c/2 and g(y) = y/(1 + y⁸)^⅛
+/// where δ < 0. The map is C⁷ at δ = 0 (g(y) = y − y⁹/8 + …) and departs from
+/// q_c + δ by less than 1 % while the face value lies less than 37 % below q_c
+/// (y < 0.73). Applied to ρ and p in place of a first-order fallback (a switch):
+/// at a corner expanding into near-vacuum, van Albada's undershoot (up to 0.21 δ_c)
+/// can exceed the cell value many times over (a 1 Pa cell beside a 177 kPa one).
+#[inline]
+fn positive_face_value(qc: f64, delta: f64) -> f64 {
+    if delta >= 0.0 || qc <= 0.0 {
+        return qc + delta;
+    }
+    let m = 0.5 * qc;
+    let y = -delta / m;
+    let root8 = |x: f64| x.sqrt().sqrt().sqrt();
+    // g(y), written without overflow for large y.
+    let g = if y <= 1.0 {
+        y / root8(1.0 + y.powi(8))
+    } else {
+        1.0 / root8(1.0 + y.powi(-8))
+    };
+    qc - m * g
+}
+
 /// The Venkatakrishnan limiter's constants: K, the reference length and the
 /// variable scales (ρ∞, V∞, V∞, V∞, p∞).
 #[derive(Debug, Clone, Copy)]
@@ -263,7 +287,11 @@ impl FaceStates<'_> {
                 let qn = q_of(across(mesh, d, self.prim, self.ghost, f, c));
                 let eps2 = self.limiter.eps2(d, c);
                 std::array::from_fn(|v| {
-                    qc[v] + van_albada(g[v].dot(&r), share * (qn[v] - qc[v]), eps2[v])
+                    let dv = van_albada(g[v].dot(&r), share * (qn[v] - qc[v]), eps2[v]);
+                    match v {
+                        0 | 4 => positive_face_value(qc[v], dv),
+                        _ => qc[v] + dv,
+                    }
                 })
             }
         })
@@ -272,7 +300,32 @@ impl FaceStates<'_> {
 
 #[cfg(test)]
 mod tests {
-    use super::{van_albada, venkat};
+    use super::{positive_face_value, van_albada, venkat};
+
+    /// [`super::positive_face_value`]: unchanged for δ ≥ 0, at least q_c/2 and
+    /// non-decreasing in δ for any δ < 0 (down to −10³⁰⁰ q_c, with no rounding to 0
+    /// or overflow), within 1 % of δ while y = −2δ/q_c < 0.73, and with slope 1 at
+    /// δ = 0 (C¹, by a central difference across it).
+    #[test]
+    fn positive_face_value_stays_above_half_the_cell_value_and_is_smooth_at_zero() {
+        for qc in [1.0f64, 1.1e-3, 1.8e5] {
+            assert_eq!(positive_face_value(qc, 0.3 * qc), 1.3 * qc);
+            let mut prev = qc;
+            for i in 1..=3000 {
+                let delta = -qc * 10f64.powf(-8.0 + 308.0 * i as f64 / 3000.0);
+                let f = positive_face_value(qc, delta);
+                assert!(f >= 0.5 * qc && f <= prev, "q_c {qc}, δ {delta}: {f}");
+                let y = -2.0 * delta / qc;
+                if y < 0.73 {
+                    assert!(((f - qc) / delta - 1.0).abs() < 0.01, "y {y}: {f}");
+                }
+                prev = f;
+            }
+            let h = 1e-6 * qc;
+            let slope = (positive_face_value(qc, h) - positive_face_value(qc, -h)) / (2.0 * h);
+            assert!((slope - 1.0).abs() < 1e-9, "slope {slope}");
+        }
+    }
 
     /// The van Albada increment's properties that [`super::van_albada`] states, for
     /// ε → 0: δ = δ_c on a linear field (δ_g = δ_c), 0 at a captured shock's upwind

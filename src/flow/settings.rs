@@ -102,6 +102,10 @@ pub struct Numerics {
     pub cfl_max: f64,
     /// CFL of the explicit scheme (cap).
     pub cfl_explicit: f64,
+    /// Newton: the fraction of the first-order Rusanov Jacobian blended into the
+    /// preconditioner's Jacobian of a non-Rusanov flux (0: the flux's own, 1:
+    /// Rusanov's); see [`Self::default_preconditioner_blend`].
+    pub preconditioner_blend: f64,
     /// Symmetric Gauss–Seidel sweeps per implicit step.
     pub sgs_sweeps: usize,
     /// GMRES: Krylov dimension and relative linear tolerance.
@@ -198,7 +202,7 @@ impl Numerics {
     /// 4e-4 between paths (197 iterations on the coarse rod), and it failed on the
     /// medium rod; with the differentiable van Albada limiter, live throughout, it
     /// takes 77 iterations (`cfl_growth` 1.5) to one C_D, and the medium rod
-    /// reaches 1e-5 (docs/flow.md, *The van Albada limiter*). The other fluxes do
+    /// reaches 1e-8 (docs/flow.md, *The van Albada limiter*). The other fluxes do
     /// better with Venkatakrishnan: Rusanov 35 against 36 iterations with a coarse
     /// C_D 1.8 % below the fine one against 2.5 %, AUSM+-up 86 against 96, and HLLC, whose
     /// live shock sensor then stalls, 91 against a stall at 7e-4.
@@ -230,10 +234,29 @@ impl Numerics {
         }
     }
 
+    /// The preconditioner blend when the case gives none (`preconditioner_blend`):
+    /// ½ for Newton with SLAU2, 0 otherwise. On the medium rod the block ILU(0) of
+    /// SLAU2's own first-order Jacobian is unstable: its preconditioned vectors
+    /// reach 10⁴–10⁶ free-stream units at the low-speed leeward wall (≤ 8 on the
+    /// coarse rod), the linear solves fail at CFL above 50, and the solve took 466
+    /// iterations to 1e-8; half Rusanov's keeps them ≤ 1.3 and it takes 107
+    /// (coarse rod to 1e-10: 74 → 77 iterations, 718 → 488 Krylov steps; a share
+    /// of ¼ stalled on the medium rod at 6e-7, Rusanov's alone took 113 on the
+    /// coarse). HLLC took 128 iterations with ½ instead of 91, AUSM+-up 86 as
+    /// before, so they keep their own (docs/flow.md, *SLAU2 on the medium rod*).
+    pub fn default_preconditioner_blend(flux: FluxScheme, scheme: TimeScheme) -> f64 {
+        match (scheme, flux) {
+            (TimeScheme::Newton, FluxScheme::Slau2) => 0.5,
+            _ => 0.0,
+        }
+    }
+
     /// The defaults of the Euler model for a flux and time scheme: [`Default`] with
-    /// the limiter, the CFL growth and the per-cell update limit of that pair.
+    /// the limiter, the CFL growth, the per-cell update limit and the
+    /// preconditioner blend of that pair.
     pub fn euler_defaults(flux: FluxScheme, scheme: TimeScheme) -> Self {
         Self {
+            preconditioner_blend: Self::default_preconditioner_blend(flux, scheme),
             limiter: Self::default_limiter(flux, scheme),
             cfl_growth: Self::default_cfl_growth(flux, scheme),
             max_relative_update: Self::default_max_relative_update(flux, scheme),
@@ -278,6 +301,7 @@ impl Default for Numerics {
             cfl_growth: Self::CFL_GROWTH,
             cfl_max: 50.0,
             cfl_explicit: 1.0,
+            preconditioner_blend: 0.0,
             sgs_sweeps: 1,
             krylov_dim: 10,
             krylov_tol: 0.05,

@@ -47,8 +47,8 @@ pub enum FluxScheme {
     Rusanov,
     /// SLAU2 (Kitamura & Shima, JCP 245 (2013) 62–83): AUSM family, carbuncle-free at
     /// strong bow shocks, no tunable constants. With Newton and its default van
-    /// Albada limiter it converges the coarse rod to 1e-10 in 77 iterations; on the
-    /// medium rod it holds a residual drop of 1–3e-5 (docs/flow.md).
+    /// Albada limiter and its blended preconditioner it converges the coarse rod to
+    /// 1e-10 in 77 iterations and the medium rod to 1e-8 in 107 (docs/flow.md).
     #[serde(rename = "slau2")]
     Slau2,
 }
