@@ -129,11 +129,11 @@ fn krylov_restarts_recover_a_truncated_newton_step() {
     }
 }
 
-/// `flux` converges the coarse rod's second-order equations to 1e-10 from the
-/// grid-sequenced start within `max_iterations`, with the case changed by `adjust`
-/// (its `[flow]` or its mesh preset), to a C_D inside the independent bounds (with the Venkatakrishnan
-/// limiter the low-dissipation fluxes' C_D depends on where the limiter froze, so it
-/// is not checked to a digit here).
+/// `flux` converges the rod's second-order equations (coarse, to 1e-10, unless
+/// `adjust` changes the case's `[flow]` or mesh preset) from the grid-sequenced
+/// start within `max_iterations`, to a C_D inside the independent bounds (with the
+/// Venkatakrishnan limiter the low-dissipation fluxes' C_D depends on where the
+/// limiter froze, so it is not checked to a digit here).
 fn converged_at_second_order(
     flux: aerorod::flow::FluxScheme,
     max_iterations: usize,

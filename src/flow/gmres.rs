@@ -325,8 +325,9 @@ fn headroom(gas: &Gas, u: &Cons, z: &Cons) -> f64 {
     let zm = Vec3::new(z[1], z[2], z[3]);
     let du = (zm - w.vel * z[0]) / w.rho;
     let dp = (gas.gamma - 1.0) * (z[4] - w.vel.dot(&zm) + 0.5 * w.vel.norm_squared() * z[0]);
-    let a = (gas.gamma * w.p / w.rho).sqrt();
-    conserved.min(ratio(w.p, dp)).min(ratio(a, du.norm()))
+    conserved
+        .min(ratio(w.p, dp))
+        .min(ratio(gas.sound_speed(&w), du.norm()))
 }
 
 /// v = a w, rounded to the basis' single precision.

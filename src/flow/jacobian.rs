@@ -243,7 +243,8 @@ impl FaceFlux<'_> {
     fn internal(&self, ul: &Cons, ur: &Cons, n: &crate::Vec3, omega: f64) -> [Block; 2] {
         let (l, r) = (self.gas.to_prim(ul), self.gas.to_prim(ur));
         let rusanov = || super::flux::rusanov_jacobians(self.gas, &l, &r, n);
-        if self.flux == FluxScheme::Rusanov {
+        let s = self.rusanov_share;
+        if self.flux == FluxScheme::Rusanov || s == 1.0 {
             return rusanov();
         }
         let f = |a: &Prim, b: &Prim| self.flux.flux(self.gas, a, b, n, self.mach_inf, omega);
@@ -252,7 +253,6 @@ impl FaceFlux<'_> {
             self.columns(ul, f0, |x| f(&self.gas.to_prim(x), &r)),
             self.columns(ur, f0, |x| f(&l, &self.gas.to_prim(x))),
         ];
-        let s = self.rusanov_share;
         if s == 0.0 {
             return own;
         }
