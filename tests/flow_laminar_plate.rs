@@ -5,7 +5,7 @@
 mod flow_common;
 
 use aerorod::flow::FluxScheme;
-use aerorod::flow::{FlowModel, FlowSettings, Numerics, TimeScheme};
+use aerorod::flow::{FlowModel, FlowSettings, Numerics};
 use flow_common::plate::{freestream, plate_settings, solve_logged, wall_friction, Plate};
 
 /// Free stream at M 0.3, 300 K, Re = `re_per_m`.
@@ -53,8 +53,8 @@ fn plate(n_plate: usize, n_y: usize) -> Plate {
 fn worst_error(n_plate: usize, n_y: usize, residual_drop: f64) -> f64 {
     let numerics = Numerics {
         max_iterations: 40000,
-        // The Newton preconditioner has no viscous terms yet: the plates keep LU-SGS.
-        time_scheme: TimeScheme::LuSgs,
+        // Newton, the shipped default: 380 iterations on the 72 × 48 plate against
+        // 10 655 with LU-SGS (10.6 s against 52.7 s on one thread), the same C_f.
         // SLAU2, as these plates always ran: the solver's default numerics were
         // SLAU2 until they were tied to the documented Rusanov default, which is far
         // too dissipative for a low-Mach boundary layer.
@@ -88,14 +88,15 @@ fn worst_error(n_plate: usize, n_y: usize, residual_drop: f64) -> f64 {
 /// the displacement and leading-edge corrections are O(1/Re_x^½ · δ*/x) < 0.5 %;
 /// compressibility at M 0.3 on the adiabatic plate changes C_f by −0.2 %
 /// (reference-temperature method, T*/T_e = 1.011). Measured on 72 × 48 cells:
-/// 0.98 % (≈ 40 s on 2 idle cores).
+/// 0.98 % with Newton (380 iterations, ≈ 11 s on one thread) and with LU-SGS.
 #[test]
 fn laminar_plate_matches_blasius() {
     assert!(worst_error(64, 48, 1e-7) < 0.03);
 }
 
-/// The same on twice the cells in each direction, converged to 1e-8 (≈ 9 min on
-/// one thread). Measured 1.24 % (144 × 96 cells).
+/// The same on twice the cells in each direction, converged to 1e-8. Measured
+/// 1.39 % with Newton (144 × 96 cells, 605 iterations, ≈ 2 min on one thread);
+/// 1.24 % with LU-SGS (≈ 9 min).
 #[test]
 #[ignore]
 fn laminar_plate_matches_blasius_fine() {
