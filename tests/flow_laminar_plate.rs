@@ -53,8 +53,6 @@ fn plate(n_plate: usize, n_y: usize) -> Plate {
 fn worst_error(n_plate: usize, n_y: usize, residual_drop: f64) -> f64 {
     let numerics = Numerics {
         max_iterations: 40000,
-        // Newton, the shipped default: 380 iterations on the 72 × 48 plate against
-        // 10 655 with LU-SGS (10.6 s against 52.7 s on one thread), the same C_f.
         // SLAU2, as these plates always ran: the solver's default numerics were
         // SLAU2 until they were tied to the documented Rusanov default, which is far
         // too dissipative for a low-Mach boundary layer.
@@ -63,6 +61,9 @@ fn worst_error(n_plate: usize, n_y: usize, residual_drop: f64) -> f64 {
         cd_tolerance: 0.0,
         limiter_k: 100.0,
         cfl_max: 100.0,
+        // The time scheme is the default, Newton: 380 iterations on the 72 × 48
+        // plate against 10 655 with LU-SGS (10.6 s against 52.7 s on one thread),
+        // the same C_f.
         ..Default::default()
     };
     let cf = skin_friction(&plate(n_plate, n_y), 1.0e5, numerics);
