@@ -61,6 +61,7 @@ fn bench(c: &mut Criterion) {
         limiter: Default::default(),
         limiter_k: settings.numerics.limiter_k,
         freeze_limiter: false,
+        anti_diffusion: Default::default(),
         l_ref: settings.numerics.limiter_length,
         inf: fs.prim,
         mach_inf: fs.mach,

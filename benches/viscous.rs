@@ -47,6 +47,7 @@ fn bench(c: &mut Criterion) {
         limiter: Default::default(),
         limiter_k: 0.3,
         freeze_limiter: false,
+        anti_diffusion: Default::default(),
         l_ref: 0.004,
         inf: fs.prim,
         mach_inf: fs.mach,

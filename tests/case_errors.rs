@@ -182,6 +182,12 @@ fn malformed_cases_fail_with_one_message_naming_the_key() {
             &["flow.preconditioner_blend", "[0, 1]"],
         ),
         (
+            "hll_share_of_one",
+            "max_iterations = 500",
+            "max_iterations = 500\nhll_share = 1.0",
+            &["flow.hll_share", "[0, 1)"],
+        ),
+        (
             "target_y_plus_zero",
             "preset = \"coarse\"",
             "preset = \"coarse\"\ntarget_y_plus = 0.0",

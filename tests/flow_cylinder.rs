@@ -7,7 +7,9 @@
 
 mod flow_common;
 
-use aerorod::flow::{solve, BoundaryKind, FlowState, FluxScheme, Numerics, TimeScheme};
+use aerorod::flow::{
+    solve, AntiDiffusion, BoundaryKind, FlowState, FluxScheme, Numerics, ShockSensor, TimeScheme,
+};
 use aerorod::Vec3;
 use flow_common::{air, by_name, cylinder_slab, settings};
 
@@ -30,6 +32,8 @@ struct March {
     limiter_freeze: usize,
     /// Newton's hand-over drop (`newton_switch_drop`; 0: the shipped rules).
     newton_switch_drop: f64,
+    /// The anti-diffusion control of HLLC and AUSM+-up (`shock_sensor`, `hll_share`).
+    anti_diffusion: AntiDiffusion,
 }
 
 /// Every cylinder test converges to machine precision.
@@ -47,6 +51,10 @@ const fn to_machine_precision(
         max_iterations,
         limiter_freeze,
         newton_switch_drop: 0.0,
+        anti_diffusion: AntiDiffusion {
+            sensor: ShockSensor::Min,
+            hll_share: 0.0,
+        },
     }
 }
 
@@ -99,6 +107,7 @@ fn cylinder(flux: FluxScheme, march: March) -> Cylinder {
         max_iterations: march.max_iterations,
         limiter_freeze: march.limiter_freeze,
         newton_switch_drop: march.newton_switch_drop,
+        anti_diffusion: march.anti_diffusion,
         cd_tolerance: 0.0,
         ..Default::default()
     };
@@ -246,6 +255,23 @@ fn slau2_cylinder_is_carbuncle_free() {
 #[test]
 fn hllc_cylinder_is_carbuncle_free() {
     assert_cylinder(FluxScheme::Hllc, late_newton(3000), 0.02);
+}
+
+/// HLLC with the smooth sensor and a smooth-flow HLL share of 1 − 0.64³ = 0.738
+/// (the control that converges the coarse and medium rods, docs/flow.md), on the
+/// march of the test above: 1 455 iterations to 4.8e-11, stagnation Cp 0.76 % above
+/// pitot (1.8253; measured). Mostly HLL away from the shock, it is asked the default
+/// flux's 1 %.
+#[test]
+fn hllc_with_an_hll_share_cylinder_is_carbuncle_free() {
+    let march = March {
+        anti_diffusion: AntiDiffusion {
+            sensor: ShockSensor::Smooth,
+            hll_share: 1.0 - 0.64 * 0.64 * 0.64,
+        },
+        ..late_newton(3000)
+    };
+    assert_cylinder(FluxScheme::Hllc, march, 0.01);
 }
 
 /// AUSM+-up with the same control, `gmres` to 1e-10 (883 iterations, measured; with

@@ -35,6 +35,7 @@ fn uniform_supersonic_flow_is_preserved_on_a_perturbed_mixed_mesh() {
                 limiter: Default::default(),
                 limiter_k: 5.0,
                 freeze_limiter: false,
+                anti_diffusion: Default::default(),
                 l_ref: 1.0,
                 inf: fs.prim,
                 mach_inf: fs.mach,

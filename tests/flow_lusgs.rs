@@ -93,6 +93,7 @@ fn cylinder_step(order: SweepOrder, sweeps: usize, threads: usize) -> (Vec<Cons>
         limiter: Default::default(),
         limiter_k: 5.0,
         freeze_limiter: false,
+        anti_diffusion: Default::default(),
         l_ref: 0.002,
         inf: fs.prim,
         mach_inf: fs.mach,

@@ -207,6 +207,39 @@ fn hllc_coarse_rod_converges_at_second_order() {
     converged_at_second_order(aerorod::flow::FluxScheme::Hllc, 300, |_| {});
 }
 
+/// HLLC with the smooth sensor and a smooth-flow HLL share s = 1 − 0.64³ = 0.738
+/// (`shock_sensor = "smooth"`, `hll_share`), van Albada, half Rusanov's Jacobian in
+/// the preconditioner: the control that also converges the medium rod and the
+/// cylinder slab (docs/flow.md, *A smooth-flow HLL share*). With no share the same
+/// set-up stalls at the leeward separation (1.3e-6 on the coarse rod).
+fn hll_share(case: &mut Case) {
+    let f = &mut case.spec.flow;
+    f.limiter = Some(aerorod::flow::LimiterKind::VanAlbada);
+    f.preconditioner_blend = Some(0.5);
+    f.shock_sensor = aerorod::flow::ShockSensor::Smooth;
+    f.hll_share = 1.0 - 0.64f64.powi(3);
+}
+
+/// Measured: 87 iterations to 5.0e-11 after the sequencing level, C_D 1.25951.
+#[test]
+fn hllc_with_an_hll_share_converges_the_coarse_rod_within_100_iterations() {
+    let r = converged_at_second_order(aerorod::flow::FluxScheme::Hllc, 300, hll_share);
+    assert!(r.iterations <= 100, "{} iterations", r.iterations);
+}
+
+/// Measured: 91 iterations to 4.8e-9, 160 s on 2 cores, C_D 1.27079; the shipped
+/// control (min sensor, no share) stalls there at 1.7e-3.
+#[test]
+#[ignore = "study: the medium rod, 3–6 minutes on 2 cores"]
+fn hllc_with_an_hll_share_converges_the_medium_rod() {
+    let r = converged_at_second_order(aerorod::flow::FluxScheme::Hllc, 300, |c| {
+        hll_share(c);
+        c.spec.mesh.preset = MeshPreset::Medium;
+        c.spec.flow.residual_drop = 1e-8;
+    });
+    assert!(r.iterations <= 150, "{} iterations", r.iterations);
+}
+
 /// Grid sequencing is for the Euler model: a viscous case on the same built-in
 /// mesh starts cold (a carried boundary layer stalls Newton, docs/flow.md), and
 /// `grid_sequencing = false` turns it off for Euler.

@@ -6,6 +6,8 @@
 //! flux = "rusanov"          # rusanov (default) | slau2 | ausm+up | hllc
 //! order = 2                 # 1 | 2 (MUSCL)
 //! limiter = "venkatakrishnan"  # venkatakrishnan | van-albada (default: by flux)
+//! # shock_sensor = "min"   # hllc, ausm+up: min | smooth (their anti-diffusion control)
+//! # hll_share = 0.0        # hllc, ausm+up: share of HLL away from shocks, [0, 1)
 //! time_scheme = "newton"    # newton | lu-sgs | gmres | rk4
 //! cfl = 50.0                # CFL cap of the ramp
 //! residual_drop = 1e-6
@@ -18,7 +20,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::flow::{FlowModel, FluxScheme, LimiterKind, Numerics, TimeScheme};
+use crate::flow::{
+    AntiDiffusion, FlowModel, FluxScheme, LimiterKind, Numerics, ShockSensor, TimeScheme,
+};
 
 /// `[flow]` table.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
@@ -55,6 +59,13 @@ pub struct FlowSpec {
     /// into the preconditioner's (default [`Numerics::default_preconditioner_blend`]:
     /// ½ for `slau2`, 0 otherwise).
     pub preconditioner_blend: Option<f64>,
+    /// `hllc` and `ausm+up`: the form of the pressure sensor of their anti-diffusion
+    /// control, `min` (default) or `smooth` (differentiable), and the share
+    /// s ∈ [0, 1) of HLL in their flux away from shocks (default 0: HLL only at
+    /// shocks); the weight of the flux's anti-diffusion is at most 1 − s
+    /// ([`crate::flow::shock_sensor`]).
+    pub shock_sensor: ShockSensor,
+    pub hll_share: f64,
     /// Symmetric Gauss–Seidel sweeps per LU-SGS step.
     pub sgs_sweeps: usize,
     /// GMRES Krylov dimension and relative tolerance.
@@ -127,6 +138,8 @@ impl Default for FlowSpec {
             limiter_freeze: None,
             limiter_freeze_drop: n.limiter_freeze_drop,
             preconditioner_blend: None,
+            shock_sensor: n.anti_diffusion.sensor,
+            hll_share: n.anti_diffusion.hll_share,
             sgs_sweeps: n.sgs_sweeps,
             krylov_dim: n.krylov_dim,
             krylov_tol: n.krylov_tol,
@@ -204,6 +217,10 @@ impl FlowSpec {
             max_relative_update: self.max_relative_update.unwrap_or(base.max_relative_update),
             max_retries: self.max_retries,
             stall_iterations: self.stall_iterations,
+            anti_diffusion: AntiDiffusion {
+                sensor: self.shock_sensor,
+                hll_share: self.hll_share,
+            },
             ..Numerics::default()
         }
     }
@@ -232,6 +249,12 @@ pub(super) fn validate_flow(f: &FlowSpec) -> Result<(), (String, String)> {
         return bad(
             "preconditioner_blend",
             format!("must lie in [0, 1] (got {b})"),
+        );
+    }
+    if !(0.0..1.0).contains(&f.hll_share) {
+        return bad(
+            "hll_share",
+            format!("must lie in [0, 1) (got {})", f.hll_share),
         );
     }
     if let Some(g) = f.cfl_growth.filter(|g| !(g.is_finite() && *g >= 1.0)) {
@@ -336,6 +359,32 @@ mod tests {
         bad.max_relative_update = Some(1.5);
         let key = validate_flow(&bad).unwrap_err().0;
         assert_eq!(key, "flow.max_relative_update");
+    }
+
+    /// `shock_sensor` and `hll_share` reach the numerics; left out, the control is
+    /// the min sensor with no share; a share outside [0, 1) names the key.
+    #[test]
+    fn anti_diffusion_keys() {
+        let control = |toml_text: &str| {
+            let f: FlowSpec = toml::from_str(toml_text).unwrap();
+            f.numerics(0.004).anti_diffusion
+        };
+        assert_eq!(control("flux = \"hllc\""), AntiDiffusion::default());
+        assert_eq!(
+            control("flux = \"hllc\"\nshock_sensor = \"smooth\"\nhll_share = 0.5"),
+            AntiDiffusion {
+                sensor: ShockSensor::Smooth,
+                hll_share: 0.5
+            }
+        );
+        assert!(toml::from_str::<FlowSpec>("shock_sensor = \"max\"").is_err());
+        for share in [1.0, -0.1, f64::NAN] {
+            let bad = FlowSpec {
+                hll_share: share,
+                ..Default::default()
+            };
+            assert_eq!(validate_flow(&bad).unwrap_err().0, "flow.hll_share");
+        }
     }
 
     #[test]

@@ -268,6 +268,8 @@ fn summary(
             "limiter_k": n.limiter_k,
             "limiter": n.limiter.name(),
             "preconditioner_blend": n.preconditioner_blend,
+            "shock_sensor": n.anti_diffusion.sensor.name(),
+            "hll_share": n.anti_diffusion.hll_share,
         },
     })
 }

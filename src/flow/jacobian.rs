@@ -114,7 +114,7 @@ impl BlockMatrix {
     /// Assembles V/Δt + ∂R₁/∂U at `u` for `flux`, its internal faces' blocks blended
     /// with Rusanov's by the fraction `rusanov_share` (0: the flux's own; see
     /// [`super::Numerics::preconditioner_blend`]): `time_diag[i]` = V_i/Δt_i,
-    /// `omega` the cells' shock sensor (held fixed: the anti-diffusion control). With
+    /// `omega` the faces' shock sensor (held fixed: the anti-diffusion control). With
     /// `viscous_kappa` (per face, viscous models) it adds the thin-layer diffusion
     /// approximation of the viscous flux Jacobian, F_v,f ≈ −κ_f D (U_j − U_i) out of
     /// cell i with D = diag(0, 1, 1, 1, 1) (momentum and energy diffuse, mass does
@@ -153,7 +153,7 @@ impl BlockMatrix {
         let face_slot = &self.face_slot;
         (0..ni).into_par_iter().for_each(|f| {
             let (o, nb) = (mesh.owner[f], mesh.neighbour[f]);
-            let w = flux_face_sensor(flux, mesh, d, omega, f);
+            let w = flux_face_sensor(flux, omega, f);
             let [jo, jn] = face.internal(&u[o], &u[nb], &d.normal[f], w);
             let k = diffusion * kappa(f);
             let a = d.area[f];
@@ -168,7 +168,7 @@ impl BlockMatrix {
             .enumerate()
             .for_each(|(b, jac)| {
                 let f = ni + b;
-                let w = flux_face_sensor(flux, mesh, d, omega, f);
+                let w = flux_face_sensor(flux, omega, f);
                 *jac = face.boundary(&u[mesh.owner[f]], &d.normal[f], &d.bc[b], w) * d.area[f]
                     + diffusion * kappa(f);
             });

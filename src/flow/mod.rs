@@ -52,6 +52,7 @@ pub use gas::{Cons, Gas, Prim};
 pub use reconstruction::LimiterKind;
 pub use residual::{residual, ResidualOptions, Workspace};
 pub use settings::{FlowSettings, Freestream, Numerics, TimeScheme};
+pub use shock_sensor::{AntiDiffusion, ShockSensor};
 pub use state::FlowState;
 pub use steady::{reference_residual, solve, FlowResult, IterationRecord, Progress, StopReason};
 pub use viscous::{FlowModel, Transport};

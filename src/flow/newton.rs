@@ -132,7 +132,7 @@ impl Stepper for NewtonStepper {
             o.mach_inf,
             &cx.u_scale,
             u,
-            &ws.shock_sensor,
+            &ws.face_sensor,
             &self.time_diag,
             kappa,
         );

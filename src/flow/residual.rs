@@ -8,7 +8,7 @@ use super::discretization::Discretization;
 use super::flux::FluxScheme;
 use super::gas::{Cons, Gas, Prim};
 use super::reconstruction::{gradients, limited_gradients, FaceStates, Limiter, LimiterKind};
-use super::shock_sensor::{cell_pressure_sensor, flux_face_sensor};
+use super::shock_sensor::{face_pressure_sensor, flux_face_sensor, AntiDiffusion};
 use super::viscous::{add_viscous_fluxes, Transport, ViscousWorkspace};
 use crate::mesh::FluidMesh;
 use crate::Vec3;
@@ -24,6 +24,8 @@ pub struct ResidualOptions {
     pub limiter_k: f64,
     /// Keep the limiter values φ of the previous evaluation (frozen limiter).
     pub freeze_limiter: bool,
+    /// The anti-diffusion control of HLLC and AUSM+-up ([`super::shock_sensor`]).
+    pub anti_diffusion: AntiDiffusion,
     /// Reference length for the limiter threshold, m.
     pub l_ref: f64,
     /// Free-stream state (ghosts) and its Mach number.
@@ -43,9 +45,11 @@ pub struct Workspace {
     pub ghost: Vec<Prim>,
     pub grad: Vec<[Vec3; 5]>,
     pub phi: Vec<[f64; 5]>,
-    /// Pressure sensor ω per cell (the anti-diffusion control of HLLC and AUSM+-up;
-    /// 1 for the other fluxes), frozen with the limiter.
+    /// Pressure sensor ω per cell and per face (the anti-diffusion control of HLLC
+    /// and AUSM+-up, [`super::shock_sensor`]; 1 for the other fluxes), frozen with
+    /// the limiter. The fluxes read the face values.
     pub shock_sensor: Vec<f64>,
+    pub face_sensor: Vec<f64>,
     /// F̂_f |S_f| per face.
     pub face_flux: Vec<Cons>,
     /// λ_f |S_f| per face, λ_f = max(|u| + c) of the two cells (mirror faces: see
@@ -83,6 +87,7 @@ impl Workspace {
             grad: vec![[Vec3::zeros(); 5]; nc],
             phi: vec![[0.0; 5]; nc],
             shock_sensor: vec![1.0; nc],
+            face_sensor: vec![1.0; nf],
             face_flux: vec![[0.0; 5]; nf],
             face_lambda: vec![0.0; nf],
             boundary_state: vec![zero; nb],
@@ -119,7 +124,14 @@ pub fn residual(
     });
     let frozen = opt.second_order && opt.freeze_limiter;
     if opt.flux.uses_shock_sensor() && !frozen {
-        cell_pressure_sensor(mesh, d, prim, &ws.ghost, &mut ws.shock_sensor);
+        face_pressure_sensor(
+            mesh,
+            d,
+            (prim, &ws.ghost),
+            opt.anti_diffusion,
+            &mut ws.shock_sensor,
+            &mut ws.face_sensor,
+        );
     }
     let v = opt.inf.vel.norm();
     let limiter = Limiter {
@@ -141,8 +153,8 @@ pub fn residual(
     } else if opt.second_order || opt.viscous.is_some() {
         gradients(mesh, d, prim, &ws.ghost, &mut ws.grad);
     }
-    let omega = &ws.shock_sensor;
-    let sensor = |f: usize| flux_face_sensor(opt.flux, mesh, d, omega, f);
+    let omega = &ws.face_sensor;
+    let sensor = |f: usize| flux_face_sensor(opt.flux, omega, f);
     let faces = FaceStates {
         mesh,
         d,

@@ -8,6 +8,7 @@ use super::flux::FluxScheme;
 use super::forces::ForceReference;
 use super::gas::{Gas, Prim};
 use super::reconstruction::LimiterKind;
+use super::shock_sensor::AntiDiffusion;
 use super::viscous::{FlowModel, Transport};
 use crate::Vec3;
 
@@ -155,6 +156,9 @@ pub struct Numerics {
     pub stall_iterations: usize,
     /// A residual this many times above the reference counts as a divergence.
     pub divergence_growth: f64,
+    /// The anti-diffusion control of HLLC and AUSM+-up: the sensor form and the
+    /// smooth-flow HLL share (`shock_sensor`, `hll_share`).
+    pub anti_diffusion: AntiDiffusion,
 }
 
 impl Numerics {
@@ -323,6 +327,7 @@ impl Default for Numerics {
             max_retries: 6,
             stall_iterations: 30,
             divergence_growth: 1e4,
+            anti_diffusion: AntiDiffusion::default(),
         }
     }
 }

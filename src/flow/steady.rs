@@ -185,6 +185,7 @@ impl<'a> Problem<'a> {
             limiter: num.limiter,
             limiter_k: num.limiter_k,
             freeze_limiter: second_order && phases.limiter_frozen(num),
+            anti_diffusion: num.anti_diffusion,
             l_ref: num.limiter_length,
             inf: fs.prim,
             mach_inf: fs.mach,
