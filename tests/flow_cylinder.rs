@@ -267,7 +267,7 @@ fn hllc_with_an_hll_share_cylinder_is_carbuncle_free() {
     let march = March {
         anti_diffusion: AntiDiffusion {
             sensor: ShockSensor::Smooth,
-            hll_share: 1.0 - 0.64 * 0.64 * 0.64,
+            hll_share: 1.0 - 0.64f64.powi(3),
         },
         ..late_newton(3000)
     };

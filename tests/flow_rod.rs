@@ -210,7 +210,8 @@ fn hllc_coarse_rod_converges_at_second_order() {
 /// HLLC with the smooth sensor and a smooth-flow HLL share s = 1 − 0.64³ = 0.738
 /// (`shock_sensor = "smooth"`, `hll_share`), van Albada, half Rusanov's Jacobian in
 /// the preconditioner: the control that also converges the medium rod and the
-/// cylinder slab (docs/flow.md, *A smooth-flow HLL share*). With no share the same
+/// cylinder slab (docs/flow.md, *The shipped control: `shock_sensor` and
+/// `hll_share`*). With no share the same
 /// set-up stalls at the leeward separation (1.3e-6 on the coarse rod).
 fn hll_share(case: &mut Case) {
     let f = &mut case.spec.flow;
@@ -227,7 +228,7 @@ fn hllc_with_an_hll_share_converges_the_coarse_rod_within_100_iterations() {
     assert!(r.iterations <= 100, "{} iterations", r.iterations);
 }
 
-/// Measured: 91 iterations to 4.8e-9, 160 s on 2 cores, C_D 1.27079; the shipped
+/// Measured: 83 iterations to 7.3e-9, 152 s on 2 cores, C_D 1.2707941; the shipped
 /// control (min sensor, no share) stalls there at 1.7e-3.
 #[test]
 #[ignore = "study: the medium rod, 3–6 minutes on 2 cores"]

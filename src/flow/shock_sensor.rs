@@ -103,6 +103,7 @@ pub fn face_pressure_sensor(
         *w = scale * raw;
     });
 }
+
 /// ω_f of face `f` as `flux` reads it: `face[f]` ([`face_pressure_sensor`]) for the
 /// fluxes with the anti-diffusion control, 1 for the others (which ignore ω; their
 /// `face` is not looked up).
