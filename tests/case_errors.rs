@@ -188,6 +188,12 @@ fn malformed_cases_fail_with_one_message_naming_the_key() {
             &["flow.hll_share", "[0, 1)"],
         ),
         (
+            "start_flux_unknown",
+            "max_iterations = 500",
+            "max_iterations = 500\nstart_flux = \"roe\"",
+            &["start_flux", "roe"],
+        ),
+        (
             "target_y_plus_zero",
             "preset = \"coarse\"",
             "preset = \"coarse\"\ntarget_y_plus = 0.0",

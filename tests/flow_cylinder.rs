@@ -8,7 +8,8 @@
 mod flow_common;
 
 use aerorod::flow::{
-    solve, AntiDiffusion, BoundaryKind, FlowState, FluxScheme, Numerics, ShockSensor, TimeScheme,
+    solve, AntiDiffusion, BoundaryKind, FlowState, FluxScheme, LimiterKind, Numerics, ShockSensor,
+    TimeScheme,
 };
 use aerorod::Vec3;
 use flow_common::{air, by_name, cylinder_slab, settings};
@@ -34,10 +35,19 @@ struct March {
     newton_switch_drop: f64,
     /// The anti-diffusion control of HLLC and AUSM+-up (`shock_sensor`, `hll_share`).
     anti_diffusion: AntiDiffusion,
+    /// The limiter and Newton's preconditioner blend (`preconditioner_blend`).
+    limiter: LimiterKind,
+    preconditioner_blend: f64,
+    /// A start solved with this flux to [`START_DROP`] first, from which the
+    /// flux continues warm (what `[flow] start_flux` does on the rod).
+    start_flux: Option<FluxScheme>,
 }
 
 /// Every cylinder test converges to machine precision.
 const RESIDUAL_DROP: f64 = 1e-10;
+
+/// The residual drop of a start with another flux (the rod's start solve's).
+const START_DROP: f64 = 1e-4;
 
 /// With `time_scheme`, the iteration budget and the limiter's iteration
 /// freeze (0: frozen only by the stall rule); the shipped Newton hand-over.
@@ -55,6 +65,9 @@ const fn to_machine_precision(
             sensor: ShockSensor::Min,
             hll_share: 0.0,
         },
+        limiter: LimiterKind::Venkatakrishnan,
+        preconditioner_blend: 0.0,
+        start_flux: None,
     }
 }
 
@@ -98,29 +111,38 @@ fn cylinder(flux: FluxScheme, march: March) -> Cylinder {
     // drop for 800 iterations (measured). K = 1 with L = R: K = 0.3 (the rod
     // default, where h/L at the shock is ≈ 3× larger) clips the smooth stagnation
     // maximum by a further 0.1 % here.
-    let numerics = Numerics {
-        flux,
-        time_scheme: march.time_scheme,
-        residual_drop: RESIDUAL_DROP,
-        limiter_k: 1.0,
-        limiter_length: radius,
-        max_iterations: march.max_iterations,
-        limiter_freeze: march.limiter_freeze,
-        newton_switch_drop: march.newton_switch_drop,
-        anti_diffusion: march.anti_diffusion,
-        cd_tolerance: 0.0,
-        ..Default::default()
+    let with = |flux: FluxScheme, residual_drop: f64| {
+        let numerics = Numerics {
+            flux,
+            time_scheme: march.time_scheme,
+            residual_drop,
+            limiter_k: 1.0,
+            limiter_length: radius,
+            limiter: march.limiter,
+            preconditioner_blend: march.preconditioner_blend,
+            max_iterations: march.max_iterations,
+            limiter_freeze: march.limiter_freeze,
+            newton_switch_drop: march.newton_switch_drop,
+            anti_diffusion: march.anti_diffusion,
+            cd_tolerance: 0.0,
+            ..Default::default()
+        };
+        let mut s = settings(fs, numerics);
+        s.boundaries = vec![
+            ("cylinder".into(), BoundaryKind::SlipWall),
+            ("slab".into(), BoundaryKind::Symmetry),
+        ];
+        by_name(s, &mesh)
     };
-    let mut s = settings(fs, numerics);
-    s.boundaries = vec![
-        ("cylinder".into(), BoundaryKind::SlipWall),
-        ("slab".into(), BoundaryKind::Symmetry),
-    ];
-    let s = by_name(s, &mesh);
     let t0 = std::time::Instant::now();
     // Gas at rest in the cylinder's shadow (no vacuum from an impulsive start).
-    let init = FlowState::impulsive(&mesh, &fs, "cylinder");
-    let r = solve(&mesh, init, &s, &mut |_| {}).expect("cylinder flow");
+    let mut init = FlowState::impulsive(&mesh, &fs, "cylinder");
+    if let Some(start) = march.start_flux {
+        let r = solve(&mesh, init, &with(start, START_DROP), &mut |_| {}).expect("start");
+        eprintln!("cylinder: {start} start, {} iterations", r.iterations);
+        init = r.state;
+    }
+    let r = solve(&mesh, init, &with(flux, RESIDUAL_DROP), &mut |_| {}).expect("cylinder flow");
     eprintln!(
         "cylinder ({flux}): {} cells, {} iterations, drop {:.2e}, {:?}, {} retries, {:.2} s",
         mesh.n_cells(),
@@ -285,4 +307,35 @@ fn ausm_plus_up_cylinder_is_carbuncle_free() {
         controlled(TimeScheme::Gmres, 1500),
         0.02,
     );
+}
+
+/// The rod's control for the low-dissipation fluxes (smooth sensor, HLL share
+/// 1 − 0.64³, van Albada, half Rusanov's Jacobian in the preconditioner), started
+/// with Rusanov (`start_flux`: Newton to 1e-4 with the shipped hand-over), then
+/// Newton warm to 1e-10. From their own start-up both fluxes need a march at CFL 50
+/// to 1e-3 before Newton can take over (above).
+const RUSANOV_START: March = March {
+    anti_diffusion: AntiDiffusion {
+        sensor: ShockSensor::Smooth,
+        hll_share: 0.737856,
+    },
+    limiter: LimiterKind::VanAlbada,
+    preconditioner_blend: 0.5,
+    start_flux: Some(FluxScheme::Rusanov),
+    ..NEWTON
+};
+
+/// HLLC with [`RUSANOV_START`]: measured 44 Newton iterations to 7.0e-11 after 302
+/// of the Rusanov start, stagnation Cp 1.8139 (+0.13 %); the default flux's 1 % is
+/// asked.
+#[test]
+fn hllc_from_a_rusanov_start_converges_with_newton() {
+    assert_cylinder(FluxScheme::Hllc, RUSANOV_START, 0.01);
+}
+
+/// AUSM+-up with [`RUSANOV_START`]: measured 43 Newton iterations to 5.0e-11,
+/// stagnation Cp 1.8139 (+0.13 %), HLLC's to four digits.
+#[test]
+fn ausm_plus_up_from_a_rusanov_start_converges_with_newton() {
+    assert_cylinder(FluxScheme::AusmPlusUp, RUSANOV_START, 0.01);
 }

@@ -222,10 +222,38 @@ fn hll_share(case: &mut Case) {
 }
 
 /// Measured: 87 iterations to 5.0e-11 after the sequencing level, C_D 1.25951.
+/// Then the same case started with Rusanov (`start_flux`: the sequencing level and
+/// the rod's mesh to a drop of 1e-4 with Rusanov, then HLLC warm). Both stop at a
+/// residual drop of 1e-10 of the same live-limiter (van Albada) equations, so they
+/// must give one C_D: 1e-8 relative is the room a 1e-10 residual leaves (measured:
+/// 22 HLLC iterations after 33 of Rusanov on the rod's mesh, C_D equal to 11 digits).
 #[test]
 fn hllc_with_an_hll_share_converges_the_coarse_rod_within_100_iterations() {
-    let r = converged_at_second_order(aerorod::flow::FluxScheme::Hllc, 300, hll_share);
+    let hllc = aerorod::flow::FluxScheme::Hllc;
+    let r = converged_at_second_order(hllc, 300, hll_share);
     assert!(r.iterations <= 100, "{} iterations", r.iterations);
+
+    let (mut case, _) = coarse();
+    case.spec.flow.flux = hllc;
+    case.spec.flow.start_flux = Some(aerorod::flow::FluxScheme::Rusanov);
+    case.spec.flow.residual_drop = 1e-10;
+    case.spec.flow.cd_tolerance = 0.0;
+    hll_share(&mut case);
+    let problem = FlowProblem::new(&case).expect("flow problem");
+    let (warm, levels) = problem.solve_cold(&case, &mut |_| {}).expect("flow");
+    eprintln!(
+        "hllc from a Rusanov start: {} iterations after {levels:?}, drop {:.2e}, CD {:.12}",
+        warm.iterations,
+        warm.residual_drop,
+        drag(&warm)
+    );
+    let start = levels.last().expect("the start solve");
+    assert_eq!(start.cells, problem.mesh().n_cells());
+    assert_eq!(start.flux, aerorod::flow::FluxScheme::Rusanov);
+    assert!(start.residual_drop <= 1e-4);
+    assert_eq!(warm.stop, StopReason::ResidualDrop);
+    assert!(warm.iterations <= 100, "{} iterations", warm.iterations);
+    assert!(((drag(&warm) - drag(&r)) / drag(&r)).abs() < 1e-8);
 }
 
 /// Measured: 83 iterations to 7.3e-9, 152 s on 2 cores, C_D 1.2707941; the shipped
@@ -235,6 +263,22 @@ fn hllc_with_an_hll_share_converges_the_coarse_rod_within_100_iterations() {
 fn hllc_with_an_hll_share_converges_the_medium_rod() {
     let r = converged_at_second_order(aerorod::flow::FluxScheme::Hllc, 300, |c| {
         hll_share(c);
+        c.spec.mesh.preset = MeshPreset::Medium;
+        c.spec.flow.residual_drop = 1e-8;
+    });
+    assert!(r.iterations <= 150, "{} iterations", r.iterations);
+}
+
+/// AUSM+-up with the same control converges the medium rod when started with
+/// Rusanov (`start_flux`); from its own start it stalls there at 1.5–3.6e-7 at the
+/// leeward separation. Measured: 39 iterations to 5.0e-9 after the Rusanov start
+/// (91 + 33 + 39 iterations to 7.6e-5), 321 s on one thread, C_D 1.2710818.
+#[test]
+#[ignore = "study: the medium rod, 3–6 minutes on 2 cores"]
+fn ausm_plus_up_from_a_rusanov_start_converges_the_medium_rod() {
+    let r = converged_at_second_order(aerorod::flow::FluxScheme::AusmPlusUp, 300, |c| {
+        hll_share(c);
+        c.spec.flow.start_flux = Some(aerorod::flow::FluxScheme::Rusanov);
         c.spec.mesh.preset = MeshPreset::Medium;
         c.spec.flow.residual_drop = 1e-8;
     });

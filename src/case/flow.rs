@@ -4,6 +4,7 @@
 //! ```toml
 //! [flow]
 //! flux = "rusanov"          # rusanov (default) | slau2 | ausm+up | hllc
+//! # start_flux = "rusanov"  # cold start with this flux to a drop of 1e-4, then `flux`
 //! order = 2                 # 1 | 2 (MUSCL)
 //! limiter = "venkatakrishnan"  # venkatakrishnan | van-albada (default: by flux)
 //! # shock_sensor = "min"   # hllc, ausm+up: min | smooth (their anti-diffusion control)
@@ -30,6 +31,10 @@ use crate::flow::{
 pub struct FlowSpec {
     /// Inviscid flux.
     pub flux: FluxScheme,
+    /// The flux of a cold start (its grid sequencing included), solved to a drop
+    /// of 1e-4 before `flux` takes over warm (default: none, `flux` throughout;
+    /// [`crate::problem::FlowProblem::sequenced_start`]).
+    pub start_flux: Option<FluxScheme>,
     /// Spatial order, 1 or 2.
     pub order: u8,
     /// Pseudo-time scheme.
@@ -127,6 +132,7 @@ impl Default for FlowSpec {
         let n = Numerics::default();
         Self {
             flux: n.flux,
+            start_flux: None,
             order: n.order,
             time_scheme: n.time_scheme,
             cfl: n.cfl_max,

@@ -98,6 +98,11 @@ pub fn run(args: &FlowArgs) -> Result<()> {
         threads,
         mesh_source: fluid.source.clone(),
         levels,
+        start_flux: if args.resume {
+            None
+        } else {
+            aerorod::problem::flow::start_flux(&case)
+        },
     };
     let sequencing_s = info.sequencing_s();
     let mut written = write_all(&out, mesh, settings, &result, &info)?;

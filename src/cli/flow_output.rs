@@ -6,7 +6,7 @@ use std::path::Path;
 use anyhow::{Context, Result};
 use serde_json::json;
 
-use aerorod::flow::{FlowResult, FlowSettings, Forces};
+use aerorod::flow::{FlowResult, FlowSettings, FluxScheme, Forces};
 use aerorod::io::csv::CsvTable;
 use aerorod::io::vtu::{write_vtu, Field, VtuGrid};
 use aerorod::mesh::FluidMesh;
@@ -17,12 +17,15 @@ use aerorod::Vec3;
 pub struct RunInfo {
     pub threads: usize,
     pub mesh_source: String,
-    /// The coarser meshes of a grid-sequenced start (empty: none).
+    /// The coarser meshes of a grid-sequenced start and the start solve with
+    /// another flux (empty: none).
     pub levels: Vec<SequenceLevel>,
+    /// The flux of that start solve, if the start used one.
+    pub start_flux: Option<FluxScheme>,
 }
 
 impl RunInfo {
-    /// Wall time of the coarser levels, s.
+    /// Wall time of the coarser levels and the start solve, s.
     pub fn sequencing_s(&self) -> f64 {
         self.levels.iter().map(|l| l.wall_time_s).sum()
     }
@@ -263,6 +266,7 @@ fn summary(
         "mesh": info.mesh_source,
         "numerics": {
             "flux": n.flux.name(),
+            "start_flux": info.start_flux.map(FluxScheme::name),
             "order": n.order,
             "cfl_max": n.cfl_max,
             "limiter_k": n.limiter_k,

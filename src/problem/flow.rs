@@ -5,15 +5,19 @@ use super::patches::PatchTable;
 use super::ProblemError;
 use crate::case::{Case, CaseFluidMesh, CaseSpec};
 use crate::flow::forces::sectional_bins;
-use crate::flow::{self, FlowResult, FlowSettings, FlowState, ForceReference, Progress, Transport};
+use crate::flow::{
+    self, FlowResult, FlowSettings, FlowState, FluxScheme, ForceReference, Progress, Transport,
+};
 use crate::mesh::{rod_fluid_mesh, transfer, FluidMesh};
 use crate::Vec3;
 
-/// A coarser mesh a grid-sequenced cold start passed through (`flow.json`
+/// A coarser mesh a grid-sequenced cold start passed through, or the start
+/// solve with `[flow] start_flux` on the case's own mesh (`flow.json`
 /// `grid_sequencing`).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct SequenceLevel {
     pub cells: usize,
+    pub flux: FluxScheme,
     pub iterations: usize,
     pub residual_drop: f64,
     pub wall_time_s: f64,
@@ -29,8 +33,8 @@ impl std::fmt::Display for SequenceLevel {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "grid sequencing: {} cells, {} iterations, residual drop {:.2e}, {:.1} s",
-            self.cells, self.iterations, self.residual_drop, self.wall_time_s
+            "start: {} cells, {}, {} iterations, residual drop {:.2e}, {:.1} s",
+            self.cells, self.flux, self.iterations, self.residual_drop, self.wall_time_s
         )
     }
 }
@@ -125,27 +129,63 @@ impl FlowProblem {
     /// solution of [`Self::coarser_levels`] carried to this mesh. Each level starts
     /// from the last one's solution carried cell to cell ([`transfer`]) and skips
     /// the first-order start-up; each measures its residual drop against its own
-    /// cold-start reference ([`flow::reference_residual`]).
+    /// cold-start reference ([`flow::reference_residual`]). With `[flow]
+    /// start_flux`, [`Self::start_flux_solve`].
     pub fn sequenced_start(
         &self,
         case: &Case,
         progress: &mut dyn FnMut(&Progress),
     ) -> Result<(FlowState, Vec<SequenceLevel>), ProblemError> {
+        if let Some(start_case) = start_flux_case(case) {
+            return self.start_flux_solve(&start_case, progress);
+        }
         let levels = self.coarser_levels(case)?;
         let mut summaries = Vec::new();
         let mut carried: Option<(&FluidMesh, FlowState)> = None;
         for level in &levels {
             let start = level.start_from(carried.take())?;
             let result = level.solve(start, progress)?;
-            summaries.push(SequenceLevel {
-                cells: level.mesh().n_cells(),
-                iterations: result.iterations,
-                residual_drop: result.residual_drop,
-                wall_time_s: result.wall_time_s,
-            });
+            summaries.push(level.summary(&result));
             carried = Some((level.mesh(), result.state));
         }
         Ok((self.start_from(carried)?, summaries))
+    }
+
+    /// The cold start of `start_case` (the case with its `start_flux` as flux),
+    /// grid sequencing included, solved on this mesh to [`LEVEL_RESIDUAL_DROP`];
+    /// the case's own flux continues from it warm (Newton from the first
+    /// iteration, the reference residual kept). A dissipative start flux places
+    /// the shocks and the leeward separation, which the start-up of a
+    /// low-dissipation flux fails to do on the medium rod and the cylinder slab
+    /// (docs/flow.md, *A start with another flux*).
+    fn start_flux_solve(
+        &self,
+        start_case: &Case,
+        progress: &mut dyn FnMut(&Progress),
+    ) -> Result<(FlowState, Vec<SequenceLevel>), ProblemError> {
+        let (start, mut levels) = self.sequenced_start(start_case, progress)?;
+        let settings = flow_settings(&start_case.spec, &self.patches);
+        let result = flow::solve(self.mesh(), start, &settings, progress)?;
+        levels.push(SequenceLevel {
+            flux: settings.numerics.flux,
+            ..self.summary(&result)
+        });
+        let state = FlowState {
+            carried: false,
+            ..result.state
+        };
+        Ok((state, levels))
+    }
+
+    /// The `flow.json` record of `result`, a solve of this problem.
+    fn summary(&self, result: &FlowResult) -> SequenceLevel {
+        SequenceLevel {
+            cells: self.mesh().n_cells(),
+            flux: self.settings.numerics.flux,
+            iterations: result.iterations,
+            residual_drop: result.residual_drop,
+            wall_time_s: result.wall_time_s,
+        }
     }
 
     /// [`Self::initial_state`], or `carried`, a solution on a coarser mesh, carried
@@ -180,6 +220,25 @@ impl FlowProblem {
     ) -> Result<FlowResult, ProblemError> {
         Ok(flow::solve(self.mesh(), state, &self.settings, progress)?)
     }
+}
+
+/// The flux a cold start of `case` begins with when it is not the case's flux
+/// (`[flow] start_flux`).
+pub fn start_flux(case: &Case) -> Option<FluxScheme> {
+    let flow = &case.spec.flow;
+    flow.start_flux.filter(|&f| f != flow.flux)
+}
+
+/// `case` with its [`start_flux`] as the flux and its residual drop at most
+/// [`LEVEL_RESIDUAL_DROP`]; none without a start flux.
+fn start_flux_case(case: &Case) -> Option<Case> {
+    let start = start_flux(case)?;
+    let mut start_case = case.clone();
+    let f = &mut start_case.spec.flow;
+    f.flux = start;
+    f.start_flux = None;
+    f.residual_drop = f.residual_drop.max(LEVEL_RESIDUAL_DROP);
+    Some(start_case)
 }
 
 /// The flow solver settings of a case on a mesh with patch roles `patches`: free

@@ -18,8 +18,9 @@ use crate::io::checkpoint::{read_checkpoint, Checkpoint, CheckpointError};
 use crate::{flatten_vec3, to_vec3s, Vec3};
 
 /// Keys that may change between a run and its resumption (dotted case keys).
-const MAY_CHANGE: [&str; 12] = [
+const MAY_CHANGE: [&str; 13] = [
     "title",
+    "flow.start_flux",
     "flow.max_iterations",
     "flow.residual_drop",
     "flow.cd_tolerance",
