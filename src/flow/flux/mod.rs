@@ -29,14 +29,17 @@ pub enum FluxScheme {
     /// AUSM+-up (Liou, JCP 214 (2006) 137–170), blended towards HLL where the pressure
     /// sensor sees a shock (the control of `Hllc`): plain, its first-order stagnation
     /// pressure on the rod was 3–5 % above pitot; controlled, within 0–3 %, and its
-    /// first-order solve converges in half the iterations. At second order it does not
-    /// converge on the rod (docs/flow.md).
+    /// first-order solve converges in half the iterations. At second order it converges
+    /// the coarse rod, and with the HLL share (`hll_share`) and a Rusanov start
+    /// (`start_flux`) the medium rod and the cylinder slab, not the fine rod
+    /// (docs/flow.md).
     #[serde(rename = "ausm+up")]
     AusmPlusUp,
     /// HLLC (Toro, Spruce & Speares, Shock Waves 4 (1994) 25–34), blended towards HLL
     /// where the pressure sensor sees a shock (anti-diffusion control): plain HLLC
     /// limit-cycles at the rod's bow shock even at first order; controlled, it
-    /// converges at second order on the coarse rod (docs/flow.md).
+    /// converges at second order on the coarse rod, with the HLL share on the medium
+    /// rod and the slab, not on the fine rod (docs/flow.md).
     #[serde(rename = "hllc")]
     Hllc,
     /// Rusanov / local Lax–Friedrichs: most dissipative, positivity preserving,
