@@ -174,7 +174,7 @@ fn newton_parts(
             o.mach_inf,
             &scale,
             p.u,
-            &ws.shock_sensor,
+            &ws.face_sensor,
             &time_diag,
             None,
         )

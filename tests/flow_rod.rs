@@ -15,7 +15,7 @@ use aerorod::case::{Case, MeshPreset};
 use aerorod::flow::FlowModel;
 use aerorod::flow::{solve, FlowResult, FlowState, StopReason, TimeScheme};
 use aerorod::mesh::{rod_fluid_mesh, FluidMesh};
-use aerorod::problem::flow::flow_settings;
+use aerorod::problem::flow::{flow_settings, SequenceLevel};
 use aerorod::problem::patches::PatchTable;
 use aerorod::problem::FlowProblem;
 
@@ -139,6 +139,16 @@ fn converged_at_second_order(
     max_iterations: usize,
     adjust: impl Fn(&mut Case),
 ) -> FlowResult {
+    converged_with_levels(flux, max_iterations, adjust).0
+}
+
+/// [`converged_at_second_order`], with the start's levels (the coarser meshes and
+/// a `start_flux` solve).
+fn converged_with_levels(
+    flux: aerorod::flow::FluxScheme,
+    max_iterations: usize,
+    adjust: impl Fn(&mut Case),
+) -> (FlowResult, Vec<SequenceLevel>) {
     let (mut case, _) = coarse();
     case.spec.flow.flux = flux;
     case.spec.flow.residual_drop = 1e-10;
@@ -146,7 +156,7 @@ fn converged_at_second_order(
     case.spec.flow.max_iterations = max_iterations;
     adjust(&mut case);
     let problem = FlowProblem::new(&case).expect("flow problem");
-    let (r, _) = problem.solve_cold(&case, &mut |_| {}).expect("flow");
+    let (r, levels) = problem.solve_cold(&case, &mut |_| {}).expect("flow");
     let cd = drag(&r);
     eprintln!(
         "{flux} {} (CFL growth {:?}): {} iterations, drop {:.2e}, CD {cd:.12}",
@@ -157,7 +167,18 @@ fn converged_at_second_order(
     );
     assert_eq!(r.stop, StopReason::ResidualDrop);
     assert!(within_independent_bounds(cd), "C_D = {cd}");
-    r
+    (r, levels)
+}
+
+/// `flux` (with `adjust`) converges the medium rod (241 920 cells) to 1e-8 within
+/// 150 iterations after its start: the medium acceptance of the default flux.
+fn converged_on_the_medium_rod(flux: aerorod::flow::FluxScheme, adjust: impl Fn(&mut Case)) {
+    let r = converged_at_second_order(flux, 300, |c| {
+        adjust(c);
+        c.spec.mesh.preset = MeshPreset::Medium;
+        c.spec.flow.residual_drop = 1e-8;
+    });
+    assert!(r.iterations <= 150, "{} iterations", r.iterations);
 }
 
 fn drag(r: &FlowResult) -> f64 {
@@ -191,11 +212,7 @@ fn slau2_converges_within_100_iterations_to_one_answer_whatever_the_path() {
 #[test]
 #[ignore = "study: the medium rod, 2–4 minutes on 2 cores"]
 fn slau2_converges_the_medium_rod_within_150_iterations() {
-    let r = converged_at_second_order(aerorod::flow::FluxScheme::Slau2, 300, |c| {
-        c.spec.mesh.preset = MeshPreset::Medium;
-        c.spec.flow.residual_drop = 1e-8;
-    });
-    assert!(r.iterations <= 150, "{} iterations", r.iterations);
+    converged_on_the_medium_rod(aerorod::flow::FluxScheme::Slau2, |_| {});
 }
 
 /// HLLC with its anti-diffusion control converges (plain HLLC limit-cycled at the
@@ -221,6 +238,12 @@ fn hll_share(case: &mut Case) {
     f.hll_share = 1.0 - 0.64f64.powi(3);
 }
 
+/// [`hll_share`], started with Rusanov (`start_flux`).
+fn rusanov_start(case: &mut Case) {
+    hll_share(case);
+    case.spec.flow.start_flux = Some(aerorod::flow::FluxScheme::Rusanov);
+}
+
 /// Measured: 87 iterations to 5.0e-11 after the sequencing level, C_D 1.25951.
 /// Then the same case started with Rusanov (`start_flux`: the sequencing level and
 /// the rod's mesh to a drop of 1e-4 with Rusanov, then HLLC warm). Both stop at a
@@ -233,25 +256,12 @@ fn hllc_with_an_hll_share_converges_the_coarse_rod_within_100_iterations() {
     let r = converged_at_second_order(hllc, 300, hll_share);
     assert!(r.iterations <= 100, "{} iterations", r.iterations);
 
-    let (mut case, _) = coarse();
-    case.spec.flow.flux = hllc;
-    case.spec.flow.start_flux = Some(aerorod::flow::FluxScheme::Rusanov);
-    case.spec.flow.residual_drop = 1e-10;
-    case.spec.flow.cd_tolerance = 0.0;
-    hll_share(&mut case);
-    let problem = FlowProblem::new(&case).expect("flow problem");
-    let (warm, levels) = problem.solve_cold(&case, &mut |_| {}).expect("flow");
-    eprintln!(
-        "hllc from a Rusanov start: {} iterations after {levels:?}, drop {:.2e}, CD {:.12}",
-        warm.iterations,
-        warm.residual_drop,
-        drag(&warm)
-    );
+    let (warm, levels) = converged_with_levels(hllc, 300, rusanov_start);
+    eprintln!("hllc from a Rusanov start, after {levels:?}");
     let start = levels.last().expect("the start solve");
-    assert_eq!(start.cells, problem.mesh().n_cells());
+    assert_eq!(start.cells, warm.prim.len());
     assert_eq!(start.flux, aerorod::flow::FluxScheme::Rusanov);
     assert!(start.residual_drop <= 1e-4);
-    assert_eq!(warm.stop, StopReason::ResidualDrop);
     assert!(warm.iterations <= 100, "{} iterations", warm.iterations);
     assert!(((drag(&warm) - drag(&r)) / drag(&r)).abs() < 1e-8);
 }
@@ -261,12 +271,7 @@ fn hllc_with_an_hll_share_converges_the_coarse_rod_within_100_iterations() {
 #[test]
 #[ignore = "study: the medium rod, 3–6 minutes on 2 cores"]
 fn hllc_with_an_hll_share_converges_the_medium_rod() {
-    let r = converged_at_second_order(aerorod::flow::FluxScheme::Hllc, 300, |c| {
-        hll_share(c);
-        c.spec.mesh.preset = MeshPreset::Medium;
-        c.spec.flow.residual_drop = 1e-8;
-    });
-    assert!(r.iterations <= 150, "{} iterations", r.iterations);
+    converged_on_the_medium_rod(aerorod::flow::FluxScheme::Hllc, hll_share);
 }
 
 /// AUSM+-up with the same control converges the medium rod when started with
@@ -276,13 +281,7 @@ fn hllc_with_an_hll_share_converges_the_medium_rod() {
 #[test]
 #[ignore = "study: the medium rod, 3–6 minutes on 2 cores"]
 fn ausm_plus_up_from_a_rusanov_start_converges_the_medium_rod() {
-    let r = converged_at_second_order(aerorod::flow::FluxScheme::AusmPlusUp, 300, |c| {
-        hll_share(c);
-        c.spec.flow.start_flux = Some(aerorod::flow::FluxScheme::Rusanov);
-        c.spec.mesh.preset = MeshPreset::Medium;
-        c.spec.flow.residual_drop = 1e-8;
-    });
-    assert!(r.iterations <= 150, "{} iterations", r.iterations);
+    converged_on_the_medium_rod(aerorod::flow::FluxScheme::AusmPlusUp, rusanov_start);
 }
 
 /// Grid sequencing is for the Euler model: a viscous case on the same built-in
