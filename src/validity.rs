@@ -10,6 +10,7 @@
 //! | `large_deflection_diameter` | w_max/D̄ > [`DEFLECTION_DIAMETER_MAX`], both ends clamped | 0.1 |
 //! | `slenderness` | L/D_max < [`SLENDERNESS_MIN`] (beam model) | 10 |
 //! | `aitken_clamped` | the Aitken factor left [`AITKEN_RANGE`] | 0.05 or 2 |
+//! | `unused_key` | `[flow] shock_sensor` or `hll_share` set, but no flux of the case reads them | — |
 //!
 //! The limits: small-deflection (linear) theory neglects the rotation of the load
 //! and the change of geometry, errors of order (w/L)², ≈ 0.3 % at w/L = 0.05; with
@@ -26,6 +27,7 @@ use serde::{Deserialize, Serialize};
 use crate::case::{Case, CaseError, CaseSpec, MaterialSpec};
 use crate::coupling::driver::Relaxer;
 pub use crate::coupling::relaxation::AITKEN_RANGE;
+use crate::flow::{FluxScheme, ShockSensor};
 use crate::geometry::Frustum;
 use crate::solid::results::VonMisesPeak;
 
@@ -243,6 +245,38 @@ pub fn run_warnings(
     out
 }
 
+/// Notes on `[flow]` keys set away from their defaults that no flux of the case
+/// reads: `shock_sensor` and `hll_share` act in `hllc` and `ausm+up` only (as the
+/// flux or as the `start_flux`).
+pub fn unused_flow_keys(case: &Case) -> Vec<Warning> {
+    let flow = &case.spec.flow;
+    let fluxes = std::iter::once(flow.flux).chain(flow.start_flux);
+    if fluxes.clone().any(FluxScheme::uses_shock_sensor) {
+        return Vec::new();
+    }
+    let set = [
+        ("shock_sensor", flow.shock_sensor != ShockSensor::default()),
+        ("hll_share", flow.hll_share != 0.0),
+    ];
+    let names: Vec<&str> = fluxes.map(FluxScheme::name).collect();
+    set.iter()
+        .filter(|(_, is_set)| *is_set)
+        .map(|(key, _)| {
+            Warning::new(
+                "unused_key",
+                format!(
+                    "`[flow] {key}` in {} has no effect: only hllc and ausm+up read it, \
+                     the case uses {}",
+                    case.file.display(),
+                    names.join(" and ")
+                ),
+                None,
+                None,
+            )
+        })
+        .collect()
+}
+
 /// Refuses a free stream below [`MACH_MIN`] for the flow solver's set-up: the
 /// impulsive start, the far-field extent (12 mean diameters) and the supersonic
 /// inflow/outflow conditions all assume a detached bow shock inside the domain,
@@ -317,6 +351,24 @@ mod tests {
         assert!(yield_check(&answer(0.0, 400e6), Some(350e6)).is_some());
         assert!(yield_check(&answer(0.0, 300e6), Some(350e6)).is_none());
         assert!(yield_check(&answer(0.0, 400e6), None).is_none());
+    }
+
+    #[test]
+    fn anti_diffusion_keys_are_noted_only_where_no_flux_reads_them() {
+        let text = include_str!("../cases/profiled-rod/case.toml");
+        let path = std::path::Path::new("case.toml");
+        let mut case = Case::from_str(text, path, path).unwrap();
+        let codes =
+            |c: &Case| -> Vec<String> { unused_flow_keys(c).into_iter().map(|w| w.code).collect() };
+        assert!(codes(&case).is_empty(), "the defaults are not noted");
+        let flow = &mut case.spec.flow;
+        (flow.flux, flow.hll_share, flow.shock_sensor) =
+            (FluxScheme::Rusanov, 0.5, ShockSensor::Smooth);
+        assert_eq!(codes(&case), ["unused_key", "unused_key"]);
+        case.spec.flow.start_flux = Some(FluxScheme::Hllc);
+        assert!(codes(&case).is_empty(), "the start flux reads them");
+        (case.spec.flow.flux, case.spec.flow.start_flux) = (FluxScheme::AusmPlusUp, None);
+        assert!(codes(&case).is_empty(), "ausm+up reads them");
     }
 
     #[test]

@@ -48,6 +48,8 @@ fn flow_verb_writes_the_files_and_the_json_contract() {
     let fz = num(&j["force_n"][2]);
     assert!((num(&j["coefficients"]["CD"]) - fz / (q * s)).abs() < 1e-9);
     assert_eq!(j["cells"].as_u64().unwrap(), 30240);
+    // The paper case sets no key its flux ignores (validity `unused_key`).
+    assert_eq!(j["warnings"], serde_json::json!([]));
 
     let fluid = read_vtu(&out.join("fluid.vtu")).unwrap();
     for name in common::FLUID_FIELDS {

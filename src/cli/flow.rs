@@ -57,6 +57,8 @@ pub fn run(args: &FlowArgs) -> Result<()> {
             String::new()
         }
     ))?;
+    let warnings = aerorod::validity::unused_flow_keys(&case);
+    emit(&aerorod::validity::lines(&warnings))?;
     let bar = ProgressBar::new(settings.numerics.max_iterations as u64);
     bar.set_style(
         ProgressStyle::with_template("{bar:30} {pos}/{len} {msg} [{elapsed_precise}]")
@@ -64,11 +66,7 @@ pub fn run(args: &FlowArgs) -> Result<()> {
     );
     let mut on_progress = |p: &aerorod::flow::Progress| {
         bar.set_position(p.iteration as u64);
-        let level = if p.cells == mesh.n_cells() {
-            String::new()
-        } else {
-            format!(" (grid sequencing: {} cells)", p.cells)
-        };
+        let level = start_label(p, mesh.n_cells(), settings.numerics.flux);
         let line = format!(
             "residual {:.2e}  C_D {}  CFL {:.1}{}{level}",
             p.residual_drop,
@@ -103,6 +101,7 @@ pub fn run(args: &FlowArgs) -> Result<()> {
         } else {
             aerorod::problem::flow::start_flux(&case)
         },
+        warnings,
     };
     let sequencing_s = info.sequencing_s();
     let mut written = write_all(&out, mesh, settings, &result, &info)?;
@@ -149,4 +148,25 @@ pub fn run(args: &FlowArgs) -> Result<()> {
         t += &format!("  wrote {}\n", shown(&p));
     }
     emit(&t)
+}
+
+/// The progress line's note on a solve of the start (grid sequencing on a coarser
+/// mesh, or `[flow] start_flux` on the case's): empty for the case's own solve.
+fn start_label(
+    p: &aerorod::flow::Progress,
+    cells: usize,
+    flux: aerorod::flow::FluxScheme,
+) -> String {
+    let mut parts = Vec::new();
+    if p.cells != cells {
+        parts.push(format!("grid sequencing: {} cells", p.cells));
+    }
+    if p.flux != flux {
+        parts.push(format!("start flux {}", p.flux));
+    }
+    if parts.is_empty() {
+        String::new()
+    } else {
+        format!(" ({})", parts.join(", "))
+    }
 }

@@ -11,6 +11,7 @@ use aerorod::io::csv::CsvTable;
 use aerorod::io::vtu::{write_vtu, Field, VtuGrid};
 use aerorod::mesh::FluidMesh;
 use aerorod::problem::flow::SequenceLevel;
+use aerorod::validity::Warning;
 use aerorod::Vec3;
 
 /// Run facts that the result does not carry.
@@ -22,6 +23,8 @@ pub struct RunInfo {
     pub levels: Vec<SequenceLevel>,
     /// The flux of that start solve, if the start used one.
     pub start_flux: Option<FluxScheme>,
+    /// Notes on the case ([`aerorod::validity::unused_flow_keys`]).
+    pub warnings: Vec<Warning>,
 }
 
 impl RunInfo {
@@ -262,6 +265,7 @@ fn summary(
         "grid_sequencing": {"levels": info.levels, "wall_time_s": sequencing_s},
         "stop_reason": r.stop.name(),
         "converged": r.stop.converged(),
+        "warnings": info.warnings,
         "retries": r.retries,
         "mesh": info.mesh_source,
         "numerics": {

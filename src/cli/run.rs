@@ -158,8 +158,8 @@ fn start_state(problem: &CoupledProblem, out: &Path, resume: bool) -> Result<Opt
         let bar = spinner("grid sequencing: the flow on the coarser meshes");
         let (state, levels) = problem.sequenced_state(&mut |p| {
             bar.set_message(format!(
-                "grid sequencing: the flow on {} cells, iteration {}, residual {:.2e}",
-                p.cells, p.iteration, p.residual_drop
+                "grid sequencing: the flow on {} cells ({}), iteration {}, residual {:.2e}",
+                p.cells, p.flux, p.iteration, p.residual_drop
             ))
         })?;
         bar.finish_and_clear();

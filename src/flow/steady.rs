@@ -7,6 +7,7 @@ use std::time::Instant;
 
 use super::control::{Cfl, ForceSettled, GoodState, Handover, Phases, StallAction, StallWatch};
 use super::discretization::Discretization;
+use super::flux::FluxScheme;
 use super::forces::{integrate, Forces};
 use super::friction::{add_friction, LoadSplit, ViscousFields};
 use super::gas::{Cons, Gas, Prim};
@@ -31,6 +32,8 @@ pub struct Progress {
     pub max_iterations: usize,
     /// Cells of the mesh being solved (a grid-sequenced solve passes through coarser ones).
     pub cells: usize,
+    /// The flux being solved with (a `start_flux` start passes through another one).
+    pub flux: FluxScheme,
 }
 
 /// Why the iteration stopped.
@@ -369,6 +372,7 @@ fn march(
             second_order: opt.second_order,
             max_iterations: num.max_iterations,
             cells: mesh.n_cells(),
+            flux: num.flux,
         });
         if phases.is_final() {
             if drop <= num.residual_drop {

@@ -209,9 +209,9 @@ impl<'s> CoupledProblem<'s> {
         })
     }
 
-    /// Validity warnings and the FEM stress answer of a finished run: yield and
-    /// small-deflection checks of the FEM and the beam cross-check, slenderness,
-    /// Aitken clamps.
+    /// Validity warnings and the FEM stress answer of a finished run: `[flow]` keys
+    /// no flux reads, yield and small-deflection checks of the FEM and the beam
+    /// cross-check, slenderness, Aitken clamps.
     pub fn checks(
         &self,
         outcome: &FsiOutcome,
@@ -232,12 +232,13 @@ impl<'s> CoupledProblem<'s> {
             stress_kind: "bending",
             both_ends_clamped: clamped,
         };
-        let warnings = validity::run_warnings(
+        let mut warnings = validity::unused_flow_keys(&self.case);
+        warnings.extend(validity::run_warnings(
             &self.case.spec,
             &fem,
             Some(&beam),
             &outcome.state.relaxation,
-        );
+        ));
         Ok((warnings, stress.summary))
     }
 
