@@ -65,6 +65,7 @@ fn bench(c: &mut Criterion) {
         l_ref: settings.numerics.limiter_length,
         inf: fs.prim,
         mach_inf: fs.mach,
+        wave_speed_smoothing: 0.0,
         viscous: None,
     };
     let p = Problem {
@@ -171,7 +172,7 @@ fn newton_parts(
             o.flux,
             0.0,
             &o.inf,
-            o.mach_inf,
+            o.flux_constants(),
             &scale,
             p.u,
             &ws.face_sensor,

@@ -51,6 +51,7 @@ fn bench(c: &mut Criterion) {
         l_ref: 0.004,
         inf: fs.prim,
         mach_inf: fs.mach,
+        wave_speed_smoothing: 0.0,
         viscous: None,
     };
     for threads in [1usize, 2] {

@@ -10,7 +10,7 @@
 //! | `large_deflection_diameter` | w_max/D̄ > [`DEFLECTION_DIAMETER_MAX`], both ends clamped | 0.1 |
 //! | `slenderness` | L/D_max < [`SLENDERNESS_MIN`] (beam model) | 10 |
 //! | `aitken_clamped` | the Aitken factor left [`AITKEN_RANGE`] | 0.05 or 2 |
-//! | `unused_key` | `[flow] shock_sensor` or `hll_share` set, but no flux of the case reads them | — |
+//! | `unused_key` | `[flow] shock_sensor`, `hll_share` or `wave_speed_smoothing` set, but no flux of the case reads them | — |
 //!
 //! The limits: small-deflection (linear) theory neglects the rotation of the load
 //! and the change of geometry, errors of order (w/L)², ≈ 0.3 % at w/L = 0.05; with
@@ -246,8 +246,8 @@ pub fn run_warnings(
 }
 
 /// Notes on `[flow]` keys set away from their defaults that no flux of the case
-/// reads: `shock_sensor` and `hll_share` act in `hllc` and `ausm+up` only (as the
-/// flux or as the `start_flux`).
+/// reads: `shock_sensor`, `hll_share` and `wave_speed_smoothing` act in `hllc` and
+/// `ausm+up` only (as the flux or as the `start_flux`).
 pub fn unused_flow_keys(case: &Case) -> Vec<Warning> {
     let flow = &case.spec.flow;
     let fluxes = std::iter::once(flow.flux).chain(flow.start_flux);
@@ -257,6 +257,7 @@ pub fn unused_flow_keys(case: &Case) -> Vec<Warning> {
     let set = [
         ("shock_sensor", flow.shock_sensor != ShockSensor::default()),
         ("hll_share", flow.hll_share != 0.0),
+        ("wave_speed_smoothing", flow.wave_speed_smoothing != 0.0),
     ];
     let names: Vec<&str> = fluxes.map(FluxScheme::name).collect();
     set.iter()
@@ -365,6 +366,8 @@ mod tests {
         (flow.flux, flow.hll_share, flow.shock_sensor) =
             (FluxScheme::Rusanov, 0.5, ShockSensor::Smooth);
         assert_eq!(codes(&case), ["unused_key", "unused_key"]);
+        case.spec.flow.wave_speed_smoothing = 0.1;
+        assert_eq!(unused_flow_keys(&case).len(), 3);
         case.spec.flow.start_flux = Some(FluxScheme::Hllc);
         assert!(codes(&case).is_empty(), "the start flux reads them");
         (case.spec.flow.flux, case.spec.flow.start_flux) = (FluxScheme::AusmPlusUp, None);

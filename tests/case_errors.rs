@@ -188,6 +188,12 @@ fn malformed_cases_fail_with_one_message_naming_the_key() {
             &["flow.hll_share", "[0, 1)"],
         ),
         (
+            "wave_speed_smoothing_negative",
+            "max_iterations = 500",
+            "max_iterations = 500\nwave_speed_smoothing = -0.1",
+            &["flow.wave_speed_smoothing", "[0, 1]"],
+        ),
+        (
             "start_flux_unknown",
             "max_iterations = 500",
             "max_iterations = 500\nstart_flux = \"roe\"",

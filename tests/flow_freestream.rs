@@ -39,6 +39,7 @@ fn uniform_supersonic_flow_is_preserved_on_a_perturbed_mixed_mesh() {
                 l_ref: 1.0,
                 inf: fs.prim,
                 mach_inf: fs.mach,
+                wave_speed_smoothing: 0.0,
                 viscous: None,
             };
             residual(&mesh, &d, &fs.gas, &opt, &state.cons, &mut ws);

@@ -97,6 +97,7 @@ fn cylinder_step(order: SweepOrder, sweeps: usize, threads: usize) -> (Vec<Cons>
         l_ref: 0.002,
         inf: fs.prim,
         mach_inf: fs.mach,
+        wave_speed_smoothing: 0.0,
         viscous: None,
     };
     let cfl = 10.0;

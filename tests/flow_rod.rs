@@ -284,6 +284,36 @@ fn ausm_plus_up_from_a_rusanov_start_converges_the_medium_rod() {
     converged_on_the_medium_rod(aerorod::flow::FluxScheme::AusmPlusUp, rusanov_start);
 }
 
+/// [`hll_share`] without the share, its wave-speed switches smooth instead
+/// (`wave_speed_smoothing = 0.1`): HLLC's own contact resolution away from shocks.
+fn smooth_wave_speeds(case: &mut Case) {
+    hll_share(case);
+    case.spec.flow.hll_share = 0.0;
+    case.spec.flow.wave_speed_smoothing = 0.1;
+}
+
+/// With the exact switches the same set-up stalls at 1.3e-6 at the leeward
+/// separation, where cells at M 3–5 border the wake, and pure HLL (a share of 1)
+/// with van Albada at 5.8e-7: Newton meets the kinks of the wave speeds' minima and
+/// maxima there. Smooth, HLLC converges. Measured: 80 iterations to 5.4e-11 after
+/// the sequencing level, 383 Krylov steps, 13–23 s on 2 cores, C_D 1.2581963.
+#[test]
+fn hllc_with_smooth_wave_speeds_converges_the_coarse_rod_without_an_hll_share() {
+    let r = converged_at_second_order(aerorod::flow::FluxScheme::Hllc, 300, smooth_wave_speeds);
+    assert!(r.iterations <= 100, "{} iterations", r.iterations);
+}
+
+/// The same on the medium rod, started with Rusanov (`start_flux`). Measured: 41
+/// iterations to 8.0e-9 after the Rusanov start, 104 s on 2 cores, C_D 1.2700555.
+#[test]
+#[ignore = "study: the medium rod, 2–4 minutes on 2 cores"]
+fn hllc_with_smooth_wave_speeds_converges_the_medium_rod() {
+    converged_on_the_medium_rod(aerorod::flow::FluxScheme::Hllc, |c| {
+        smooth_wave_speeds(c);
+        c.spec.flow.start_flux = Some(aerorod::flow::FluxScheme::Rusanov);
+    });
+}
+
 /// Grid sequencing is for the Euler model: a viscous case on the same built-in
 /// mesh starts cold (a carried boundary layer stalls Newton, docs/flow.md), and
 /// `grid_sequencing = false` turns it off for Euler.

@@ -9,6 +9,7 @@
 //! limiter = "venkatakrishnan"  # venkatakrishnan | van-albada (default: by flux)
 //! # shock_sensor = "min"   # hllc, ausm+up: min | smooth (their anti-diffusion control)
 //! # hll_share = 0.0        # hllc, ausm+up: share of HLL away from shocks, [0, 1)
+//! # wave_speed_smoothing = 0.0  # hllc, ausm+up: smooth wave-speed switches, width / c̃
 //! time_scheme = "newton"    # newton | lu-sgs | gmres | rk4
 //! cfl = 50.0                # CFL cap of the ramp
 //! residual_drop = 1e-6
@@ -71,6 +72,11 @@ pub struct FlowSpec {
     /// ([`crate::flow::shock_sensor`]).
     pub shock_sensor: ShockSensor,
     pub hll_share: f64,
+    /// `hllc` and `ausm+up`: the width w of the smooth minima and maxima that
+    /// replace the switches of the HLL wave speeds (of HLLC, and of the HLL part of
+    /// AUSM+-up) and of HLLC's star state, in units of the Roe-averaged sound speed
+    /// (default 0: the exact switches; [`crate::flow::FluxConstants`]).
+    pub wave_speed_smoothing: f64,
     /// Symmetric Gauss–Seidel sweeps per LU-SGS step.
     pub sgs_sweeps: usize,
     /// GMRES Krylov dimension and relative tolerance.
@@ -146,6 +152,7 @@ impl Default for FlowSpec {
             preconditioner_blend: None,
             shock_sensor: n.anti_diffusion.sensor,
             hll_share: n.anti_diffusion.hll_share,
+            wave_speed_smoothing: n.wave_speed_smoothing,
             sgs_sweeps: n.sgs_sweeps,
             krylov_dim: n.krylov_dim,
             krylov_tol: n.krylov_tol,
@@ -227,6 +234,7 @@ impl FlowSpec {
                 sensor: self.shock_sensor,
                 hll_share: self.hll_share,
             },
+            wave_speed_smoothing: self.wave_speed_smoothing,
             ..Numerics::default()
         }
     }
@@ -261,6 +269,12 @@ pub(super) fn validate_flow(f: &FlowSpec) -> Result<(), (String, String)> {
         return bad(
             "hll_share",
             format!("must lie in [0, 1) (got {})", f.hll_share),
+        );
+    }
+    if !(0.0..=1.0).contains(&f.wave_speed_smoothing) {
+        return bad(
+            "wave_speed_smoothing",
+            format!("must lie in [0, 1] (got {})", f.wave_speed_smoothing),
         );
     }
     if let Some(g) = f.cfl_growth.filter(|g| !(g.is_finite() && *g >= 1.0)) {

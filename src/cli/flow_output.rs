@@ -278,6 +278,7 @@ fn summary(
             "preconditioner_blend": n.preconditioner_blend,
             "shock_sensor": n.anti_diffusion.sensor.name(),
             "hll_share": n.anti_diffusion.hll_share,
+            "wave_speed_smoothing": n.wave_speed_smoothing,
         },
     })
 }

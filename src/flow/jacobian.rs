@@ -19,7 +19,7 @@ use nalgebra::{SMatrix, SVector};
 use rayon::prelude::*;
 
 use super::discretization::Discretization;
-use super::flux::FluxScheme;
+use super::flux::{FluxConstants, FluxScheme};
 use super::gas::{Cons, Gas, Prim};
 use super::shock_sensor::flux_face_sensor;
 use crate::mesh::FluidMesh;
@@ -129,7 +129,7 @@ impl BlockMatrix {
         flux: FluxScheme,
         rusanov_share: f64,
         inf: &Prim,
-        mach_inf: f64,
+        consts: FluxConstants,
         scale: &[f64; 5],
         u: &[Cons],
         omega: &[f64],
@@ -143,7 +143,7 @@ impl BlockMatrix {
             flux,
             rusanov_share,
             inf,
-            mach_inf,
+            consts,
             scale,
         };
         let kappa = |f: usize| viscous_kappa.map_or(0.0, |k| k[f]);
@@ -215,7 +215,7 @@ struct FaceFlux<'a> {
     /// The fraction of Rusanov's blocks in an internal face's (0 … 1).
     rusanov_share: f64,
     inf: &'a Prim,
-    mach_inf: f64,
+    consts: FluxConstants,
     scale: &'a [f64; 5],
 }
 
@@ -247,7 +247,7 @@ impl FaceFlux<'_> {
         if self.flux == FluxScheme::Rusanov || s == 1.0 {
             return rusanov();
         }
-        let f = |a: &Prim, b: &Prim| self.flux.flux(self.gas, a, b, n, self.mach_inf, omega);
+        let f = |a: &Prim, b: &Prim| self.flux.flux(self.gas, a, b, n, self.consts, omega);
         let f0 = Vec5::from(f(&l, &r));
         let own = [
             self.columns(ul, f0, |x| f(&self.gas.to_prim(x), &r)),
@@ -271,8 +271,7 @@ impl FaceFlux<'_> {
         let flux_through = |x: &Cons| {
             let w = self.gas.to_prim(x);
             let ghost = bc.ghost(self.gas, &w, n, self.inf);
-            self.flux
-                .flux(self.gas, &w, &ghost, n, self.mach_inf, omega)
+            self.flux.flux(self.gas, &w, &ghost, n, self.consts, omega)
         };
         self.columns(u, Vec5::from(flux_through(u)), flux_through)
     }

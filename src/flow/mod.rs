@@ -46,7 +46,7 @@ pub mod viscous;
 
 pub use bc::BoundaryKind;
 pub use discretization::Discretization;
-pub use flux::FluxScheme;
+pub use flux::{FluxConstants, FluxScheme};
 pub use forces::{Coefficients, ForceReference, Forces, SectionLoad};
 pub use gas::{Cons, Gas, Prim};
 pub use reconstruction::LimiterKind;

@@ -5,7 +5,7 @@
 use rayon::prelude::*;
 
 use super::discretization::Discretization;
-use super::flux::FluxScheme;
+use super::flux::{FluxConstants, FluxScheme};
 use super::gas::{Cons, Gas, Prim};
 use super::reconstruction::{gradients, limited_gradients, FaceStates, Limiter, LimiterKind};
 use super::shock_sensor::{face_pressure_sensor, flux_face_sensor, AntiDiffusion};
@@ -31,8 +31,20 @@ pub struct ResidualOptions {
     /// Free-stream state (ghosts) and its Mach number.
     pub inf: Prim,
     pub mach_inf: f64,
+    /// The width of the smooth wave-speed switches ([`FluxConstants`]; 0: exact).
+    pub wave_speed_smoothing: f64,
     /// Navier–Stokes: the transport properties (None: Euler).
     pub viscous: Option<Transport>,
+}
+
+impl ResidualOptions {
+    /// The constants of every face flux.
+    pub fn flux_constants(&self) -> FluxConstants {
+        FluxConstants {
+            mach_inf: self.mach_inf,
+            wave_speed_smoothing: self.wave_speed_smoothing,
+        }
+    }
 }
 
 /// Scratch arrays, allocated once per mesh and reused every evaluation.
@@ -180,7 +192,9 @@ pub fn residual(
             if fell_back {
                 (l, r) = (prim[o], prim[nb]);
             }
-            let fl = opt.flux.flux(gas, &l, &r, n, opt.mach_inf, sensor(f));
+            let fl = opt
+                .flux
+                .flux(gas, &l, &r, n, opt.flux_constants(), sensor(f));
             *flux = fl.map(|v| v * d.area[f]);
             *lam = radius[o].max(radius[nb]) * d.area[f];
             usize::from(fell_back)
@@ -204,7 +218,9 @@ pub fn residual(
             if !g.is_physical() {
                 g = d.bc[b].ghost(gas, &prim[o], n, &opt.inf);
             }
-            let fl = opt.flux.flux(gas, &l, &g, n, opt.mach_inf, sensor(f));
+            let fl = opt
+                .flux
+                .flux(gas, &l, &g, n, opt.flux_constants(), sensor(f));
             *wall = l;
             if d.bc[b].is_mirror() {
                 // The wall carries momentum only along n: its pressure is the flux's p½.

@@ -159,6 +159,9 @@ pub struct Numerics {
     /// The anti-diffusion control of HLLC and AUSM+-up: the sensor form and the
     /// smooth-flow HLL share (`shock_sensor`, `hll_share`).
     pub anti_diffusion: AntiDiffusion,
+    /// The width of the smooth wave-speed switches of HLLC and of AUSM+-up's HLL
+    /// part (`wave_speed_smoothing`; 0: exact, [`super::FluxConstants`]).
+    pub wave_speed_smoothing: f64,
 }
 
 impl Numerics {
@@ -328,6 +331,7 @@ impl Default for Numerics {
             stall_iterations: 30,
             divergence_growth: 1e4,
             anti_diffusion: AntiDiffusion::default(),
+            wave_speed_smoothing: 0.0,
         }
     }
 }

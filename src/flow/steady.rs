@@ -192,6 +192,7 @@ impl<'a> Problem<'a> {
             l_ref: num.limiter_length,
             inf: fs.prim,
             mach_inf: fs.mach,
+            wave_speed_smoothing: num.wave_speed_smoothing,
             viscous: self.viscous,
         }
     }

@@ -69,18 +69,29 @@ impl FluxScheme {
         }
     }
 
-    /// F̂(U_L, U_R; n) per unit area; `n` is a unit normal from L to R.
-    /// `mach_inf` is the free-stream Mach number (AUSM+-up's cut-off M_∞), `omega`
-    /// the face's pressure sensor ω ∈ (0, 1] ([`crate::flow::shock_sensor`]; the
-    /// anti-diffusion control of HLLC and AUSM+-up, 1: no shock).
+    /// F̂(U_L, U_R; n) per unit area; `n` is a unit normal from L to R, `k` the
+    /// constants of every face, `omega` the face's pressure sensor ω ∈ (0, 1]
+    /// ([`crate::flow::shock_sensor`]; the anti-diffusion control of HLLC and
+    /// AUSM+-up, 1: no shock).
     #[inline]
-    pub fn flux(self, gas: &Gas, l: &Prim, r: &Prim, n: &Vec3, mach_inf: f64, omega: f64) -> Cons {
+    pub fn flux(
+        self,
+        gas: &Gas,
+        l: &Prim,
+        r: &Prim,
+        n: &Vec3,
+        k: FluxConstants,
+        omega: f64,
+    ) -> Cons {
+        let smoothing = k.wave_speed_smoothing;
         match self {
             Self::AusmPlusUp => {
-                let full = ausm_plus_up(gas, l, r, n, mach_inf);
-                towards_hll(full, antidiffusion_weight(omega), || hll(gas, l, r, n))
+                let full = ausm_plus_up(gas, l, r, n, k.mach_inf);
+                towards_hll(full, antidiffusion_weight(omega), || {
+                    hll(gas, l, r, n, smoothing)
+                })
             }
-            Self::Hllc => hllc(gas, l, r, n, antidiffusion_weight(omega)),
+            Self::Hllc => hllc(gas, l, r, n, antidiffusion_weight(omega), smoothing),
             Self::Rusanov => rusanov(gas, l, r, n),
             Self::Slau2 => slau2(gas, l, r, n),
         }
@@ -103,6 +114,27 @@ impl FluxScheme {
         match self {
             Self::AusmPlusUp => 4.0,
             Self::Hllc | Self::Rusanov | Self::Slau2 => 1.0,
+        }
+    }
+}
+
+/// The constants of a flux evaluation, the same on every face.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FluxConstants {
+    /// The free-stream Mach number (AUSM+-up's low-speed cut-off M_∞).
+    pub mach_inf: f64,
+    /// `[flow] wave_speed_smoothing`: the width, in units of the Roe-averaged sound
+    /// speed, of the smooth switches of the HLL wave speeds (HLLC, and the HLL part
+    /// of AUSM+-up) and of HLLC's star state (0: the exact switches; [`hllc`]).
+    pub wave_speed_smoothing: f64,
+}
+
+impl FluxConstants {
+    /// The exact switches at free-stream Mach number `mach_inf`.
+    pub fn exact(mach_inf: f64) -> Self {
+        Self {
+            mach_inf,
+            wave_speed_smoothing: 0.0,
         }
     }
 }
@@ -143,16 +175,23 @@ mod tests {
     }
 
     /// Every flux, and the controlled ones also with their anti-diffusion partly and
-    /// fully off.
-    fn schemes() -> Vec<(FluxScheme, f64)> {
-        let mut v: Vec<_> = FluxScheme::ALL.iter().map(|&s| (s, 1.0)).collect();
+    /// fully off and with smooth wave-speed switches: (flux, ω, smoothing).
+    fn schemes() -> Vec<(FluxScheme, f64, f64)> {
+        let mut v: Vec<_> = FluxScheme::ALL.iter().map(|&s| (s, 1.0, 0.0)).collect();
         for s in FluxScheme::ALL
             .into_iter()
             .filter(|s| s.uses_shock_sensor())
         {
-            v.extend([(s, 0.6), (s, 0.0)]);
+            v.extend([(s, 0.6, 0.0), (s, 0.0, 0.0), (s, 1.0, 0.1), (s, 0.6, 0.1)]);
         }
         v
+    }
+
+    fn at_mach(mach_inf: f64, smoothing: f64) -> FluxConstants {
+        FluxConstants {
+            mach_inf,
+            wave_speed_smoothing: smoothing,
+        }
     }
 
     fn states() -> Vec<Prim> {
@@ -169,13 +208,13 @@ mod tests {
     #[test]
     fn consistency_with_the_exact_flux() {
         let g = gas();
-        for (s, omega) in schemes() {
+        for (s, omega, sm) in schemes() {
             for w in states() {
                 for n in normals() {
-                    let f = s.flux(&g, &w, &w, &n, 5.25, omega);
+                    let f = s.flux(&g, &w, &w, &n, at_mach(5.25, sm), omega);
                     assert!(
                         close(&f, &g.normal_flux(&w, &n), 1e-12),
-                        "{s} (ω {omega}): F(u,u) != F(u).n for {w:?}, n = {n:?}"
+                        "{s} (ω {omega}, smoothing {sm}): F(u,u) != F(u).n for {w:?}, n = {n:?}"
                     );
                 }
             }
@@ -195,7 +234,7 @@ mod tests {
         for s in [FluxScheme::AusmPlusUp, FluxScheme::Hllc] {
             assert!(
                 close(
-                    &s.flux(&g, &l, &r, &n, 5.0, 1.0),
+                    &s.flux(&g, &l, &r, &n, FluxConstants::exact(5.0), 1.0),
                     &g.normal_flux(&l, &n),
                     1e-12
                 ),
@@ -204,7 +243,7 @@ mod tests {
             let (lm, rm) = (l.mirrored(&n), r.mirrored(&n));
             assert!(
                 close(
-                    &s.flux(&g, &rm, &lm, &n, 5.0, 1.0),
+                    &s.flux(&g, &rm, &lm, &n, FluxConstants::exact(5.0), 1.0),
                     &g.normal_flux(&lm, &n),
                     1e-12
                 ),
@@ -215,7 +254,7 @@ mod tests {
         // mass fluxes up to its dissipation, and be exactly upwind only when the
         // states coincide (checked by consistency). Here check its dissipation sign:
         // mass flux = mean − ½ λ (ρ_R − ρ_L) with ρ_R < ρ_L adds mass flux.
-        let f = FluxScheme::Rusanov.flux(&g, &l, &r, &n, 5.0, 1.0);
+        let f = FluxScheme::Rusanov.flux(&g, &l, &r, &n, FluxConstants::exact(5.0), 1.0);
         let mean = 0.5 * (g.normal_flux(&l, &n)[0] + g.normal_flux(&r, &n)[0]);
         assert!(f[0] > mean);
     }
@@ -226,12 +265,12 @@ mod tests {
     fn symmetry_under_reflection() {
         let g = gas();
         let st = states();
-        for (s, omega) in schemes() {
+        for (s, omega, sm) in schemes() {
             for n in normals() {
                 for (a, b) in [(0, 1), (1, 2), (2, 3), (3, 0), (1, 3)] {
                     let (l, r) = (st[a], st[b]);
-                    let f = s.flux(&g, &l, &r, &n, 5.25, omega);
-                    let back = s.flux(&g, &r, &l, &(-n), 5.25, omega);
+                    let f = s.flux(&g, &l, &r, &n, at_mach(5.25, sm), omega);
+                    let back = s.flux(&g, &r, &l, &(-n), at_mach(5.25, sm), omega);
                     let neg: Cons = std::array::from_fn(|k| -back[k]);
                     assert!(close(&f, &neg, 1e-12), "{s}: F(L,R,n) != -F(R,L,-n)");
                     // Mirror in the plane with unit normal m (m ⟂ nothing special).
@@ -241,7 +280,7 @@ mod tests {
                         &l.mirrored(&m),
                         &r.mirrored(&m),
                         &(n - m * (2.0 * n.dot(&m))),
-                        5.25,
+                        at_mach(5.25, sm),
                         omega,
                     );
                     let mom = Vec3::new(f[1], f[2], f[3]);
@@ -259,8 +298,8 @@ mod tests {
         let g = gas();
         let n = Vec3::new(0.0, 0.6, 0.8);
         let w = state(1.1, [300.0, 200.0, -150.0], 8.0e4);
-        for (s, omega) in schemes() {
-            let f = s.flux(&g, &w, &w.mirrored(&n), &n, 3.0, omega);
+        for (s, omega, sm) in schemes() {
+            let f = s.flux(&g, &w, &w.mirrored(&n), &n, at_mach(3.0, sm), omega);
             let scale = g.normal_flux(&w, &n)[1].abs().max(w.p);
             assert!(f[0].abs() < 1e-12 * w.rho * 300.0, "{s}: mass {}", f[0]);
             assert!(f[4].abs() < 1e-12 * scale * 300.0, "{s}: energy {}", f[4]);
@@ -270,6 +309,49 @@ mod tests {
                 "{s}: tangential"
             );
             assert!(mom.dot(&n) > 0.0);
+        }
+    }
+
+    /// `wave_speed_smoothing` removes the kink where the left wave speed crosses 0
+    /// (a sonic point: there the exact HLL and HLLC switch to the upwind flux F_L).
+    /// Both states get a common normal velocity t, so only that switch moves with t
+    /// (the choice between Einfeldt's two estimates does not), and the second
+    /// difference at the switch t₀ is h × the jump of dF/dt for the exact flux but
+    /// O(h²) for the smooth one: with h = 10⁻³ c it must drop below a tenth.
+    #[test]
+    fn smooth_wave_speeds_remove_the_sonic_kink() {
+        let g = gas();
+        let n = Vec3::x();
+        let (l0, r0) = (
+            state(1.0, [0.0, 20.0, 0.0], 1.0e5),
+            state(0.6, [-150.0, 0.0, 10.0], 0.5e5),
+        );
+        let shifted = |p: &Prim, t: f64| Prim {
+            vel: p.vel + n * t,
+            ..*p
+        };
+        let t0 = -hll::einfeldt_speeds(&g, &l0, &r0, &n, 0.0).0;
+        let h = 1e-3 * g.sound_speed(&l0);
+        for omega in [0.0, 1.0] {
+            let second_difference = |smoothing: f64| {
+                let f = |t: f64| {
+                    let k = at_mach(5.25, smoothing);
+                    FluxScheme::Hllc.flux(&g, &shifted(&l0, t), &shifted(&r0, t), &n, k, omega)
+                };
+                let (a, b, c) = (f(t0 - h), f(t0), f(t0 + h));
+                (0..5)
+                    .map(|k| (a[k] - 2.0 * b[k] + c[k]).abs())
+                    .fold(0.0, f64::max)
+            };
+            let (exact, smooth) = (second_difference(0.0), second_difference(0.1));
+            assert!(
+                exact > 1e-3 * h * 1.0e5,
+                "ω {omega}: no kink to remove ({exact:e})"
+            );
+            assert!(
+                smooth < 0.1 * exact,
+                "ω {omega}: {smooth:e} against {exact:e}"
+            );
         }
     }
 
@@ -306,7 +388,7 @@ mod tests {
             .collect();
         assert_eq!(controlled, [FluxScheme::AusmPlusUp, FluxScheme::Hllc]);
         for s in controlled {
-            let at = |omega: f64| s.flux(&g, &l, &r, &n, 5.25, omega);
+            let at = |omega: f64| s.flux(&g, &l, &r, &n, FluxConstants::exact(5.25), omega);
             assert!(
                 close(&at(0.0), &hll, 1e-12),
                 "{s}: {:?} != {hll:?}",
