@@ -64,8 +64,7 @@ fn bench(c: &mut Criterion) {
         anti_diffusion: Default::default(),
         l_ref: settings.numerics.limiter_length,
         inf: fs.prim,
-        mach_inf: fs.mach,
-        wave_speed_smoothing: 0.0,
+        flux_constants: aerorod::flow::FluxConstants::exact(fs.mach),
         viscous: None,
     };
     let p = Problem {
@@ -172,7 +171,7 @@ fn newton_parts(
             o.flux,
             0.0,
             &o.inf,
-            o.flux_constants(),
+            o.flux_constants,
             &scale,
             p.u,
             &ws.face_sensor,

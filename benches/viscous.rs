@@ -50,8 +50,7 @@ fn bench(c: &mut Criterion) {
         anti_diffusion: Default::default(),
         l_ref: 0.004,
         inf: fs.prim,
-        mach_inf: fs.mach,
-        wave_speed_smoothing: 0.0,
+        flux_constants: aerorod::flow::FluxConstants::exact(fs.mach),
         viscous: None,
     };
     for threads in [1usize, 2] {

@@ -38,8 +38,7 @@ fn uniform_supersonic_flow_is_preserved_on_a_perturbed_mixed_mesh() {
                 anti_diffusion: Default::default(),
                 l_ref: 1.0,
                 inf: fs.prim,
-                mach_inf: fs.mach,
-                wave_speed_smoothing: 0.0,
+                flux_constants: aerorod::flow::FluxConstants::exact(fs.mach),
                 viscous: None,
             };
             residual(&mesh, &d, &fs.gas, &opt, &state.cons, &mut ws);

@@ -96,8 +96,7 @@ fn cylinder_step(order: SweepOrder, sweeps: usize, threads: usize) -> (Vec<Cons>
         anti_diffusion: Default::default(),
         l_ref: 0.002,
         inf: fs.prim,
-        mach_inf: fs.mach,
-        wave_speed_smoothing: 0.0,
+        flux_constants: aerorod::flow::FluxConstants::exact(fs.mach),
         viscous: None,
     };
     let cfl = 10.0;

@@ -129,7 +129,7 @@ impl Stepper for NewtonStepper {
             o.flux,
             cx.num.preconditioner_blend,
             &o.inf,
-            o.flux_constants(),
+            o.flux_constants,
             &cx.u_scale,
             u,
             &ws.face_sensor,

@@ -28,23 +28,13 @@ pub struct ResidualOptions {
     pub anti_diffusion: AntiDiffusion,
     /// Reference length for the limiter threshold, m.
     pub l_ref: f64,
-    /// Free-stream state (ghosts) and its Mach number.
+    /// Free-stream state (ghosts).
     pub inf: Prim,
-    pub mach_inf: f64,
-    /// The width of the smooth wave-speed switches ([`FluxConstants`]; 0: exact).
-    pub wave_speed_smoothing: f64,
+    /// The constants of every face flux: the free-stream Mach number and the width
+    /// of the smooth wave-speed switches.
+    pub flux_constants: FluxConstants,
     /// Navier–Stokes: the transport properties (None: Euler).
     pub viscous: Option<Transport>,
-}
-
-impl ResidualOptions {
-    /// The constants of every face flux.
-    pub fn flux_constants(&self) -> FluxConstants {
-        FluxConstants {
-            mach_inf: self.mach_inf,
-            wave_speed_smoothing: self.wave_speed_smoothing,
-        }
-    }
 }
 
 /// Scratch arrays, allocated once per mesh and reused every evaluation.
@@ -192,9 +182,7 @@ pub fn residual(
             if fell_back {
                 (l, r) = (prim[o], prim[nb]);
             }
-            let fl = opt
-                .flux
-                .flux(gas, &l, &r, n, opt.flux_constants(), sensor(f));
+            let fl = opt.flux.flux(gas, &l, &r, n, opt.flux_constants, sensor(f));
             *flux = fl.map(|v| v * d.area[f]);
             *lam = radius[o].max(radius[nb]) * d.area[f];
             usize::from(fell_back)
@@ -218,9 +206,7 @@ pub fn residual(
             if !g.is_physical() {
                 g = d.bc[b].ghost(gas, &prim[o], n, &opt.inf);
             }
-            let fl = opt
-                .flux
-                .flux(gas, &l, &g, n, opt.flux_constants(), sensor(f));
+            let fl = opt.flux.flux(gas, &l, &g, n, opt.flux_constants, sensor(f));
             *wall = l;
             if d.bc[b].is_mirror() {
                 // The wall carries momentum only along n: its pressure is the flux's p½.

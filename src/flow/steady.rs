@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use super::control::{Cfl, ForceSettled, GoodState, Handover, Phases, StallAction, StallWatch};
 use super::discretization::Discretization;
-use super::flux::FluxScheme;
+use super::flux::{FluxConstants, FluxScheme};
 use super::forces::{integrate, Forces};
 use super::friction::{add_friction, LoadSplit, ViscousFields};
 use super::gas::{Cons, Gas, Prim};
@@ -191,8 +191,10 @@ impl<'a> Problem<'a> {
             anti_diffusion: num.anti_diffusion,
             l_ref: num.limiter_length,
             inf: fs.prim,
-            mach_inf: fs.mach,
-            wave_speed_smoothing: num.wave_speed_smoothing,
+            flux_constants: FluxConstants {
+                mach_inf: fs.mach,
+                wave_speed_smoothing: num.wave_speed_smoothing,
+            },
             viscous: self.viscous,
         }
     }
