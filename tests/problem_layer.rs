@@ -145,7 +145,13 @@ fn a_checkpoint_of_another_case_is_refused_naming_the_change() {
     let mut capped = c.spec.clone();
     capped.coupling.max_iterations += 5;
     capped.flow.max_iterations += 100;
+    // The solver's path may change too: the same equations, solved differently.
+    capped.flow.newton_krylov_dim = 60;
+    capped.flow.time_scheme = aerorod::flow::TimeScheme::LuSgs;
     assert_eq!(a, resume::fingerprint(&capped, 100, 30));
+    let mut limiter = c.spec.clone();
+    limiter.flow.limiter_freeze = Some(7);
+    assert_ne!(a, resume::fingerprint(&limiter, 100, 30));
     let b = resume::fingerprint(&other, 100, 30);
     assert_ne!(a, b);
     let dir = tempfile::tempdir().unwrap();

@@ -4,21 +4,25 @@
 //! is optional, absent from checkpoints written before warm starts. A checkpoint
 //! carries the case keys that determine the solution (geometry, material, free
 //! stream, meshes, numerics, coupling set-up); `--resume` refuses one written for
-//! a different case and names every key that changed. Iteration caps and
-//! tolerances may change between the runs.
+//! a different case and names every key that changed. Iteration caps, tolerances
+//! and the keys of the solver's path (pseudo-time scheme, CFL, Krylov settings,
+//! preconditioner) may change between the runs: they change how the discrete
+//! equations are solved, not which equations (a stalled solve can be resumed with,
+//! say, a larger `newton_krylov_dim`). The flux, order, limiter and its freeze,
+//! model and mesh may not.
 
 use std::path::Path;
 
 use serde_json::{json, Map, Value};
 
-use crate::case::CaseSpec;
+use crate::case::{BeamSpec, CaseSpec, CouplingSpec, FlowSpec, LoadSpec, MeshSpec, SolidSpec};
 use crate::coupling::driver::FsiState;
 use crate::flow::FlowState;
 use crate::io::checkpoint::{read_checkpoint, Checkpoint, CheckpointError};
 use crate::{flatten_vec3, to_vec3s, Vec3};
 
 /// Keys that may change between a run and its resumption (dotted case keys).
-const MAY_CHANGE: [&str; 13] = [
+const MAY_CHANGE: [&str; 35] = [
     "title",
     "flow.start_flux",
     "flow.max_iterations",
@@ -26,6 +30,29 @@ const MAY_CHANGE: [&str; 13] = [
     "flow.cd_tolerance",
     "flow.cd_window",
     "flow.threads",
+    // The solver's path: how the same discrete equations are solved.
+    "flow.time_scheme",
+    "flow.cfl",
+    "flow.cfl_start",
+    "flow.cfl_growth",
+    "flow.cfl_explicit",
+    "flow.sgs_sweeps",
+    "flow.krylov_dim",
+    "flow.krylov_tol",
+    "flow.newton_cfl",
+    "flow.newton_krylov_dim",
+    "flow.newton_krylov_tol",
+    "flow.newton_krylov_restarts",
+    "flow.newton_switch",
+    "flow.newton_switch_drop",
+    "flow.startup_iterations",
+    "flow.first_order_iterations",
+    "flow.phase_drop",
+    "flow.preconditioner_blend",
+    "flow.max_relative_update",
+    "flow.max_retries",
+    "flow.stall_iterations",
+    "flow.grid_sequencing",
     "coupling.max_iterations",
     "coupling.tolerance",
     "coupling.cd_tolerance",
@@ -69,26 +96,51 @@ pub fn fingerprint(spec: &CaseSpec, fluid_cells: usize, solid_dofs: usize) -> Va
     let tree = serde_json::to_value(spec).unwrap_or(Value::Null);
     let mut flat = Map::new();
     leaves("", &tree, &mut flat);
-    flat.retain(|k, _| {
-        !MAY_CHANGE
-            .iter()
-            .any(|m| k == m || k.starts_with(&format!("{m}.")))
-    });
+    flat.retain(|k, _| !may_change(k));
     flat.insert("meshes.fluid_cells".into(), json!(fluid_cells));
     flat.insert("meshes.solid_dofs".into(), json!(solid_dofs));
     Value::Object(flat)
 }
 
-/// `key (old → new)` for every key whose value differs.
+/// Whether the dotted case key `k` may change between a run and its resumption.
+fn may_change(k: &str) -> bool {
+    MAY_CHANGE
+        .iter()
+        .any(|m| k == *m || k.starts_with(&format!("{m}.")))
+}
+
+/// The defaults of the sections whose keys all have one, flattened: a key added
+/// after a checkpoint was written is absent from its record, and the run that
+/// wrote it behaved as the key's default does.
+fn default_leaves() -> Map<String, Value> {
+    let tree = json!({
+        "flow": FlowSpec::default(),
+        "mesh": MeshSpec::default(),
+        "solid": SolidSpec::default(),
+        "coupling": CouplingSpec::default(),
+        "load": LoadSpec::default(),
+        "beam": BeamSpec::default(),
+    });
+    let mut flat = Map::new();
+    leaves("", &tree, &mut flat);
+    flat
+}
+
+/// `key (old → new)` for every key whose value differs, except those that may
+/// change (a checkpoint of an earlier version may still record them) and those
+/// the checkpoint does not record that hold their default now.
 fn differences(old: &Value, new: &Value) -> Vec<String> {
     let (Some(old), Some(new)) = (old.as_object(), new.as_object()) else {
         return vec!["the checkpoint's case record".into()];
     };
+    let defaults = default_leaves();
+    let added_at_default =
+        |k: &str| !old.contains_key(k) && new.get(k).is_some() && new.get(k) == defaults.get(k);
     let mut keys: Vec<&String> = old.keys().chain(new.keys()).collect();
     keys.sort();
     keys.dedup();
     keys.into_iter()
-        .filter(|k| old.get(*k) != new.get(*k))
+        .filter(|k| !may_change(k) && !added_at_default(k) && old.get(*k) != new.get(*k))
         .map(|k| {
             let show = |v: Option<&Value>| v.map_or("unset".to_string(), Value::to_string);
             format!("{k} ({} -> {})", show(old.get(k)), show(new.get(k)))
@@ -305,5 +357,28 @@ mod tests {
             ]
         );
         assert!(differences(&a, &a).is_empty());
+    }
+
+    /// A checkpoint written before a key joined [`MAY_CHANGE`] still records it;
+    /// its value is not compared. One written before a key existed lacks it.
+    #[test]
+    fn keys_that_may_change_are_not_compared_even_when_recorded() {
+        let old = json!({"flow.flux": "hllc", "flow.newton_krylov_dim": 30});
+        let new = json!({"flow.flux": "hllc"});
+        assert!(differences(&old, &new).is_empty());
+        // A key newer than the checkpoint: at its default it is what the old run
+        // did; set away from it, it is a change.
+        let added = json!({"flow.flux": "hllc", "flow.wave_speed_smoothing": 0.0});
+        assert!(differences(&old, &added).is_empty());
+        let set = json!({"flow.flux": "hllc", "flow.wave_speed_smoothing": 0.1});
+        assert_eq!(
+            differences(&old, &set),
+            vec!["flow.wave_speed_smoothing (unset -> 0.1)".to_string()]
+        );
+        let other = json!({"flow.flux": "rusanov"});
+        assert_eq!(
+            differences(&old, &other),
+            vec![r#"flow.flux ("hllc" -> "rusanov")"#.to_string()]
+        );
     }
 }
