@@ -246,28 +246,47 @@ pub fn run_warnings(
 }
 
 /// Notes on `[flow]` keys set away from their defaults that no flux of the case
-/// reads: `shock_sensor`, `hll_share` and `wave_speed_smoothing` act in `hllc` and
-/// `ausm+up` only (as the flux or as the `start_flux`).
+/// reads (as the flux or as the start flux): `shock_sensor` and `hll_share` act in
+/// `hllc` and `ausm+up` only, `wave_speed_smoothing` in those and `hll`.
 pub fn unused_flow_keys(case: &Case) -> Vec<Warning> {
     let flow = &case.spec.flow;
-    let fluxes = std::iter::once(flow.flux).chain(flow.start_flux);
-    if fluxes.clone().any(FluxScheme::uses_shock_sensor) {
-        return Vec::new();
-    }
-    let set = [
-        ("shock_sensor", flow.shock_sensor != ShockSensor::default()),
-        ("hll_share", flow.hll_share != 0.0),
-        ("wave_speed_smoothing", flow.wave_speed_smoothing != 0.0),
+    let fluxes: Vec<FluxScheme> = std::iter::once(flow.flux)
+        .chain(crate::problem::flow::start_flux(case))
+        .collect();
+    let read_by = |reads: fn(FluxScheme) -> bool| fluxes.iter().any(|&f| reads(f));
+    let (sensor, speeds) = (
+        read_by(FluxScheme::uses_shock_sensor),
+        read_by(FluxScheme::uses_wave_speeds),
+    );
+    let keys = [
+        (
+            "shock_sensor",
+            "hllc and ausm+up",
+            sensor,
+            flow.shock_sensor != ShockSensor::default(),
+        ),
+        (
+            "hll_share",
+            "hllc and ausm+up",
+            sensor,
+            flow.hll_share != 0.0,
+        ),
+        (
+            "wave_speed_smoothing",
+            "hll, hllc and ausm+up",
+            speeds,
+            flow.wave_speed_smoothing.is_some_and(|w| w != 0.0),
+        ),
     ];
-    let names: Vec<&str> = fluxes.map(FluxScheme::name).collect();
-    set.iter()
-        .filter(|(_, is_set)| *is_set)
-        .map(|(key, _)| {
+    let names: Vec<&str> = fluxes.iter().map(|f| f.name()).collect();
+    keys.iter()
+        .filter(|(_, _, read, set)| *set && !*read)
+        .map(|(key, readers, _, _)| {
             Warning::new(
                 "unused_key",
                 format!(
-                    "`[flow] {key}` in {} has no effect: only hllc and ausm+up read it, \
-                     the case uses {}",
+                    "`[flow] {key}` in {} has no effect: only {readers} read it, the case \
+                     uses {}",
                     case.file.display(),
                     names.join(" and ")
                 ),
@@ -366,12 +385,23 @@ mod tests {
         (flow.flux, flow.hll_share, flow.shock_sensor) =
             (FluxScheme::Rusanov, 0.5, ShockSensor::Smooth);
         assert_eq!(codes(&case), ["unused_key", "unused_key"]);
-        case.spec.flow.wave_speed_smoothing = 0.1;
+        case.spec.flow.wave_speed_smoothing = Some(0.1);
         assert_eq!(unused_flow_keys(&case).len(), 3);
         case.spec.flow.start_flux = Some(FluxScheme::Hllc);
         assert!(codes(&case).is_empty(), "the start flux reads them");
         (case.spec.flow.flux, case.spec.flow.start_flux) = (FluxScheme::AusmPlusUp, None);
         assert!(codes(&case).is_empty(), "ausm+up reads them");
+        case.spec.flow.flux = FluxScheme::Hll;
+        let notes = unused_flow_keys(&case);
+        assert_eq!(notes.len(), 2, "hll reads the smoothing alone");
+        assert!(notes
+            .iter()
+            .all(|w| !w.message.contains("wave_speed_smoothing")));
+        assert!(
+            notes[0].message.contains("hll and rusanov"),
+            "{}",
+            notes[0].message
+        );
     }
 
     #[test]

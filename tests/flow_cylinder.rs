@@ -41,6 +41,8 @@ struct March {
     /// A start solved with this flux to [`START_DROP`] first, from which the
     /// flux continues warm (what `[flow] start_flux` does on the rod).
     start_flux: Option<FluxScheme>,
+    /// The width of the smooth wave-speed switches (`wave_speed_smoothing`).
+    wave_speed_smoothing: f64,
 }
 
 /// Every cylinder test converges to machine precision.
@@ -68,6 +70,7 @@ const fn to_machine_precision(
         limiter: LimiterKind::Venkatakrishnan,
         preconditioner_blend: 0.0,
         start_flux: None,
+        wave_speed_smoothing: 0.0,
     }
 }
 
@@ -124,6 +127,7 @@ fn cylinder(flux: FluxScheme, march: March) -> Cylinder {
             limiter_freeze: march.limiter_freeze,
             newton_switch_drop: march.newton_switch_drop,
             anti_diffusion: march.anti_diffusion,
+            wave_speed_smoothing: march.wave_speed_smoothing,
             cd_tolerance: 0.0,
             ..Default::default()
         };
@@ -338,4 +342,20 @@ fn hllc_from_a_rusanov_start_converges_with_newton() {
 #[test]
 fn ausm_plus_up_from_a_rusanov_start_converges_with_newton() {
     assert_cylinder(FluxScheme::AusmPlusUp, RUSANOV_START, 0.01);
+}
+
+/// HLL with its rod defaults (a Rusanov start, van Albada, smooth wave speeds
+/// w = 0.1), Newton warm to 1e-10. HLL has no anti-diffusion to switch, so the
+/// default flux's 1 % is asked. Measured: 34 Newton iterations to 4.9e-11 after 302
+/// of the Rusanov start, stagnation Cp 1.8135 (+0.10 %; Rusanov −0.62 %), stand-off
+/// 0.469 R.
+#[test]
+fn hll_from_a_rusanov_start_converges_with_newton() {
+    let march = March {
+        limiter: LimiterKind::VanAlbada,
+        start_flux: Some(FluxScheme::Rusanov),
+        wave_speed_smoothing: Numerics::default_wave_speed_smoothing(FluxScheme::Hll),
+        ..NEWTON
+    };
+    assert_cylinder(FluxScheme::Hll, march, 0.01);
 }

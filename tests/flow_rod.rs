@@ -289,13 +289,13 @@ fn ausm_plus_up_from_a_rusanov_start_converges_the_medium_rod() {
 fn smooth_wave_speeds(case: &mut Case) {
     hll_share(case);
     case.spec.flow.hll_share = 0.0;
-    case.spec.flow.wave_speed_smoothing = 0.1;
+    case.spec.flow.wave_speed_smoothing = Some(0.1);
 }
 
 /// With the exact switches the same set-up stalls at 1.3e-6 at the leeward
 /// separation, where cells at M 3–5 border the wake, and pure HLL (a share of 1)
-/// with van Albada at 5.8e-7: Newton meets the kinks of the wave speeds' minima and
-/// maxima there. Smooth, HLLC converges. Measured: 80 iterations to 5.4e-11 after
+/// with van Albada from its own start at 5.8e-7: Newton meets the kinks of the wave
+/// speeds' minima and maxima there (HLL from a Rusanov start converges, below). Smooth, HLLC converges. Measured: 80 iterations to 5.4e-11 after
 /// the sequencing level, 383 Krylov steps, 13–23 s on 2 cores, C_D 1.2581963.
 #[test]
 fn hllc_with_smooth_wave_speeds_converges_the_coarse_rod_without_an_hll_share() {
@@ -312,6 +312,34 @@ fn hllc_with_smooth_wave_speeds_converges_the_medium_rod() {
         smooth_wave_speeds(c);
         c.spec.flow.start_flux = Some(aerorod::flow::FluxScheme::Rusanov);
     });
+}
+
+/// HLL with its defaults (a Rusanov start, van Albada, smooth wave speeds w = 0.1,
+/// half Rusanov's Jacobian in the preconditioner) within 100 iterations after the start, and a second path (CFL growth 1.5
+/// instead of 2) lands on the same discrete solution: 1e-8 relative, the room a
+/// 1e-10 residual leaves. Measured: 17 iterations to 2.8e-11 after the Rusanov
+/// start, C_D 1.2587669 (without the blend: 19 and 20 iterations, the two paths'
+/// C_D the same to 12 digits).
+#[test]
+fn hll_converges_the_coarse_rod_from_its_rusanov_start_to_one_answer() {
+    let hll = aerorod::flow::FluxScheme::Hll;
+    let (a, levels) = converged_with_levels(hll, 300, |_| {});
+    let start = levels.last().expect("the start solve");
+    assert_eq!(start.flux, aerorod::flow::FluxScheme::Rusanov);
+    assert_eq!(start.cells, a.prim.len());
+    assert!(a.iterations <= 100, "{} iterations", a.iterations);
+    let b = converged_at_second_order(hll, 300, |c| c.spec.flow.cfl_growth = Some(1.5));
+    assert!(((drag(&a) - drag(&b)) / drag(&a)).abs() < 1e-8);
+}
+
+/// HLL with its defaults converges the medium rod (the grid study's second flux).
+/// Measured: 26 iterations to 4.7e-9 after the Rusanov start (94, 31 and 38
+/// iterations on the three levels), 67 s on 2 cores (Rusanov back to back: 42
+/// iterations, 29 s), C_D 1.2702725, 0.79 GB peak.
+#[test]
+#[ignore = "study: the medium rod, 2–4 minutes on 2 cores"]
+fn hll_converges_the_medium_rod() {
+    converged_on_the_medium_rod(aerorod::flow::FluxScheme::Hll, |_| {});
 }
 
 /// Grid sequencing is for the Euler model: a viscous case on the same built-in

@@ -149,6 +149,9 @@ fn a_checkpoint_of_another_case_is_refused_naming_the_change() {
     capped.flow.newton_krylov_dim = 60;
     capped.flow.time_scheme = aerorod::flow::TimeScheme::LuSgs;
     assert_eq!(a, resume::fingerprint(&capped, 100, 30));
+    // The smoothing is recorded as solved with: its flux default, given or not.
+    capped.flow.wave_speed_smoothing = Some(0.0);
+    assert_eq!(a, resume::fingerprint(&capped, 100, 30));
     let mut limiter = c.spec.clone();
     limiter.flow.limiter_freeze = Some(7);
     assert_ne!(a, resume::fingerprint(&limiter, 100, 30));

@@ -3,13 +3,13 @@
 //!
 //! ```toml
 //! [flow]
-//! flux = "rusanov"          # rusanov (default) | slau2 | ausm+up | hllc
+//! flux = "rusanov"          # rusanov (default) | hll | slau2 | ausm+up | hllc
 //! # start_flux = "rusanov"  # cold start with this flux to a drop of 1e-4, then `flux`
 //! order = 2                 # 1 | 2 (MUSCL)
 //! limiter = "venkatakrishnan"  # venkatakrishnan | van-albada (default: by flux)
 //! # shock_sensor = "min"   # hllc, ausm+up: min | smooth (their anti-diffusion control)
 //! # hll_share = 0.0        # hllc, ausm+up: share of HLL away from shocks, [0, 1)
-//! # wave_speed_smoothing = 0.0  # hllc, ausm+up: smooth wave-speed switches, width / c̃
+//! # wave_speed_smoothing = 0.0  # hll, hllc, ausm+up: smooth wave-speed switches, width / c̃ (default: by flux)
 //! time_scheme = "newton"    # newton | lu-sgs | gmres | rk4
 //! cfl = 50.0                # CFL cap of the ramp
 //! residual_drop = 1e-6
@@ -72,11 +72,12 @@ pub struct FlowSpec {
     /// ([`crate::flow::shock_sensor`]).
     pub shock_sensor: ShockSensor,
     pub hll_share: f64,
-    /// `hllc` and `ausm+up`: the width w of the smooth minima and maxima that
-    /// replace the switches of the HLL wave speeds (of HLLC, and of the HLL part of
-    /// AUSM+-up) and of HLLC's star state, in units of the Roe-averaged sound speed
-    /// (default 0: the exact switches; [`crate::flow::FluxConstants`]).
-    pub wave_speed_smoothing: f64,
+    /// `hll`, `hllc` and `ausm+up`: the width w of the smooth minima and maxima
+    /// that replace the switches of the HLL wave speeds (of HLL and HLLC, and of the
+    /// HLL part of AUSM+-up) and of HLLC's star state, in units of the Roe-averaged
+    /// sound speed (default: by flux, [`Numerics::default_wave_speed_smoothing`];
+    /// 0: the exact switches; [`crate::flow::FluxConstants`]).
+    pub wave_speed_smoothing: Option<f64>,
     /// Symmetric Gauss–Seidel sweeps per LU-SGS step.
     pub sgs_sweeps: usize,
     /// GMRES Krylov dimension and relative tolerance.
@@ -152,7 +153,7 @@ impl Default for FlowSpec {
             preconditioner_blend: None,
             shock_sensor: n.anti_diffusion.sensor,
             hll_share: n.anti_diffusion.hll_share,
-            wave_speed_smoothing: n.wave_speed_smoothing,
+            wave_speed_smoothing: None,
             sgs_sweeps: n.sgs_sweeps,
             krylov_dim: n.krylov_dim,
             krylov_tol: n.krylov_tol,
@@ -182,6 +183,12 @@ impl Default for FlowSpec {
 }
 
 impl FlowSpec {
+    /// `wave_speed_smoothing`, or the flux's default when the case gives none.
+    pub fn wave_speed_smoothing(&self) -> f64 {
+        self.wave_speed_smoothing
+            .unwrap_or_else(|| Numerics::default_wave_speed_smoothing(self.flux))
+    }
+
     /// The solver numerics; `limiter_length` (m) scales the limiter threshold. The
     /// keys left out take the model's defaults ([`Numerics::viscous_defaults`] for
     /// `laminar` and `rans-sa`, [`Numerics::euler_defaults`] of the flux and scheme
@@ -234,7 +241,7 @@ impl FlowSpec {
                 sensor: self.shock_sensor,
                 hll_share: self.hll_share,
             },
-            wave_speed_smoothing: self.wave_speed_smoothing,
+            wave_speed_smoothing: self.wave_speed_smoothing(),
             ..Numerics::default()
         }
     }
@@ -271,10 +278,10 @@ pub(super) fn validate_flow(f: &FlowSpec) -> Result<(), (String, String)> {
             format!("must lie in [0, 1) (got {})", f.hll_share),
         );
     }
-    if !(0.0..=1.0).contains(&f.wave_speed_smoothing) {
+    if let Some(w) = f.wave_speed_smoothing.filter(|w| !(0.0..=1.0).contains(w)) {
         return bad(
             "wave_speed_smoothing",
-            format!("must lie in [0, 1] (got {})", f.wave_speed_smoothing),
+            format!("must lie in [0, 1] (got {w})"),
         );
     }
     if let Some(g) = f.cfl_growth.filter(|g| !(g.is_finite() && *g >= 1.0)) {

@@ -180,13 +180,27 @@ impl Numerics {
         }
     }
 
+    /// The width of the smooth wave-speed switches when the case gives none
+    /// (`wave_speed_smoothing`): 0.1 for HLL, 0 (the exact switches) otherwise. With
+    /// the exact switches HLL from a Rusanov start converged the coarse rod to 1e-10
+    /// in 23 iterations (0.1: 19) and the medium rod to 1e-8 in 54, 40 of them to
+    /// reach 2.8e-4 (0.1: 26 in all): Newton meets the kinks of the wave speeds'
+    /// minima and maxima at the leeward separation (docs/flow.md, *HLL on every
+    /// grid*). The other fluxes keep the exact switches their measurements had.
+    pub fn default_wave_speed_smoothing(flux: FluxScheme) -> f64 {
+        match flux {
+            FluxScheme::Hll => 0.1,
+            _ => 0.0,
+        }
+    }
+
     /// The CFL growth of [`Default`] and of the schemes and fluxes that gain
     /// nothing from a faster one.
     pub const CFL_GROWTH: f64 = 1.1;
 
     /// The CFL growth per iteration when the case gives none (`cfl_growth`: the
     /// LU-SGS start-up's ramp and the factor of Newton's SER law): 2 for Newton
-    /// with Rusanov or HLLC, 1.1 otherwise. Coarse paper rod, second order, to
+    /// with Rusanov, HLL or HLLC, 1.1 otherwise. Coarse paper rod, second order, to
     /// 1e-10, 1.1 → 2: Rusanov 53 → 38 iterations (177 → 154 Krylov steps, 4.3 →
     /// 2.8 s, C_D the same to 10 digits), HLLC 115 → 92; but SLAU2 147 → 329 and
     /// AUSM+-up stalled at 3.2e-5, so they keep 1.1. SLAU2 with its default van
@@ -197,14 +211,14 @@ impl Numerics {
     /// built in code keeps [`Default`]'s 1.1 unless it sets `cfl_growth`.
     pub fn default_cfl_growth(flux: FluxScheme, scheme: TimeScheme) -> f64 {
         match (scheme, flux) {
-            (TimeScheme::Newton, FluxScheme::Rusanov | FluxScheme::Hllc) => 2.0,
+            (TimeScheme::Newton, FluxScheme::Rusanov | FluxScheme::Hll | FluxScheme::Hllc) => 2.0,
             (TimeScheme::Newton, FluxScheme::Slau2) => 1.5,
             _ => Self::CFL_GROWTH,
         }
     }
 
     /// The slope limiter when the case gives none (`limiter`): van Albada for Newton
-    /// with SLAU2, Venkatakrishnan otherwise. SLAU2 converges with the
+    /// with SLAU2 or HLL, Venkatakrishnan otherwise. SLAU2 converges with the
     /// Venkatakrishnan limiter only once it is frozen, to a C_D that moved by up to
     /// 4e-4 between paths (197 iterations on the coarse rod), and it failed on the
     /// medium rod; with the differentiable van Albada limiter, live throughout, it
@@ -212,10 +226,13 @@ impl Numerics {
     /// reaches 1e-8 (docs/flow.md, *The van Albada limiter*). The other fluxes do
     /// better with Venkatakrishnan: Rusanov 35 against 36 iterations with a coarse
     /// C_D 1.8 % below the fine one against 2.5 %, AUSM+-up 86 against 96, and HLLC, whose
-    /// live shock sensor then stalls, 91 against a stall at 7e-4.
+    /// live shock sensor then stalls, 91 against a stall at 7e-4. HLL takes van
+    /// Albada so that no answer depends on where a limiter froze (the second flux
+    /// of the grid study; coarse rod: 23 iterations, against 39 with
+    /// Venkatakrishnan's).
     pub fn default_limiter(flux: FluxScheme, scheme: TimeScheme) -> LimiterKind {
         match (scheme, flux) {
-            (TimeScheme::Newton, FluxScheme::Slau2) => LimiterKind::VanAlbada,
+            (TimeScheme::Newton, FluxScheme::Slau2 | FluxScheme::Hll) => LimiterKind::VanAlbada,
             _ => LimiterKind::Venkatakrishnan,
         }
     }
@@ -242,7 +259,7 @@ impl Numerics {
     }
 
     /// The preconditioner blend when the case gives none (`preconditioner_blend`):
-    /// ½ for Newton with SLAU2, 0 otherwise. On the medium rod the block ILU(0) of
+    /// ½ for Newton with SLAU2 or HLL, 0 otherwise. On the medium rod the block ILU(0) of
     /// SLAU2's own first-order Jacobian is unstable: its preconditioned vectors
     /// reach 10⁴–10⁶ free-stream units at the low-speed leeward wall (≤ 8 on the
     /// coarse rod), the linear solves fail at CFL above 50, and the solve took 466
@@ -251,22 +268,27 @@ impl Numerics {
     /// of ¼ stalled on the medium rod at 6e-7, Rusanov's alone took 113 on the
     /// coarse). HLLC took 128 iterations with ½ instead of 91, AUSM+-up 86 as
     /// before, so they keep their own (docs/flow.md, *SLAU2 on the medium rod*).
+    /// HLL takes ½ too: from the Rusanov start the fine rod took 63 iterations to
+    /// 1e-8 with it and 87 with its own Jacobian alone, whose SER CFL fell back 14
+    /// times (to 1.3e5 at the lowest; coarse rod 23 against 24 iterations, medium
+    /// 26 against 29; docs/flow.md, *HLL on every grid*).
     pub fn default_preconditioner_blend(flux: FluxScheme, scheme: TimeScheme) -> f64 {
         match (scheme, flux) {
-            (TimeScheme::Newton, FluxScheme::Slau2) => 0.5,
+            (TimeScheme::Newton, FluxScheme::Slau2 | FluxScheme::Hll) => 0.5,
             _ => 0.0,
         }
     }
 
     /// The defaults of the Euler model for a flux and time scheme: [`Default`] with
-    /// the limiter, the CFL growth, the per-cell update limit and the
-    /// preconditioner blend of that pair.
+    /// the limiter, the CFL growth, the per-cell update limit, the preconditioner
+    /// blend and the wave-speed smoothing of that pair.
     pub fn euler_defaults(flux: FluxScheme, scheme: TimeScheme) -> Self {
         Self {
             preconditioner_blend: Self::default_preconditioner_blend(flux, scheme),
             limiter: Self::default_limiter(flux, scheme),
             cfl_growth: Self::default_cfl_growth(flux, scheme),
             max_relative_update: Self::default_max_relative_update(flux, scheme),
+            wave_speed_smoothing: Self::default_wave_speed_smoothing(flux),
             ..Self::default()
         }
     }

@@ -91,15 +91,26 @@ fn leaves(prefix: &str, v: &Value, out: &mut Map<String, Value>) {
     }
 }
 
-/// The case keys that determine the solution, flattened, plus the mesh sizes.
+/// The case keys that determine the solution, flattened (the wave-speed smoothing
+/// as solved with), plus the mesh sizes.
 pub fn fingerprint(spec: &CaseSpec, fluid_cells: usize, solid_dofs: usize) -> Value {
     let tree = serde_json::to_value(spec).unwrap_or(Value::Null);
     let mut flat = Map::new();
     leaves("", &tree, &mut flat);
     flat.retain(|k, _| !may_change(k));
+    record_resolved(&spec.flow, &mut flat);
     flat.insert("meshes.fluid_cells".into(), json!(fluid_cells));
     flat.insert("meshes.solid_dofs".into(), json!(solid_dofs));
     Value::Object(flat)
+}
+
+/// Records the keys whose default depends on the flux as solved with: records
+/// written before that default was by flux hold the value.
+fn record_resolved(flow: &FlowSpec, flat: &mut Map<String, Value>) {
+    flat.insert(
+        "flow.wave_speed_smoothing".into(),
+        json!(flow.wave_speed_smoothing()),
+    );
 }
 
 /// Whether the dotted case key `k` may change between a run and its resumption.
@@ -123,6 +134,7 @@ fn default_leaves() -> Map<String, Value> {
     });
     let mut flat = Map::new();
     leaves("", &tree, &mut flat);
+    record_resolved(&FlowSpec::default(), &mut flat);
     flat
 }
 

@@ -35,6 +35,13 @@ pub enum FluxScheme {
     /// (docs/flow.md).
     #[serde(rename = "ausm+up")]
     AusmPlusUp,
+    /// HLL with Einfeldt's wave speeds (HLLE; Einfeldt, SIAM J. Numer. Anal. 25
+    /// (1988) 294–318): positivity preserving and carbuncle-free, less dissipative
+    /// than Rusanov (two signal speeds instead of one). With a Rusanov start and
+    /// the differentiable van Albada limiter it converges at second order on every
+    /// rod preset (docs/flow.md, *HLL on every grid*).
+    #[serde(rename = "hll")]
+    Hll,
     /// HLLC (Toro, Spruce & Speares, Shock Waves 4 (1994) 25–34), blended towards HLL
     /// where the pressure sensor sees a shock (anti-diffusion control): plain HLLC
     /// limit-cycles at the rod's bow shock even at first order; controlled, it
@@ -57,12 +64,19 @@ pub enum FluxScheme {
 }
 
 impl FluxScheme {
-    pub const ALL: [FluxScheme; 4] = [Self::AusmPlusUp, Self::Hllc, Self::Rusanov, Self::Slau2];
+    pub const ALL: [FluxScheme; 5] = [
+        Self::AusmPlusUp,
+        Self::Hll,
+        Self::Hllc,
+        Self::Rusanov,
+        Self::Slau2,
+    ];
 
     /// The name used in case files.
     pub fn name(self) -> &'static str {
         match self {
             Self::AusmPlusUp => "ausm+up",
+            Self::Hll => "hll",
             Self::Hllc => "hllc",
             Self::Rusanov => "rusanov",
             Self::Slau2 => "slau2",
@@ -91,6 +105,7 @@ impl FluxScheme {
                     hll(gas, l, r, n, smoothing)
                 })
             }
+            Self::Hll => hll(gas, l, r, n, smoothing),
             Self::Hllc => hllc(gas, l, r, n, antidiffusion_weight(omega), smoothing),
             Self::Rusanov => rusanov(gas, l, r, n),
             Self::Slau2 => slau2(gas, l, r, n),
@@ -100,6 +115,22 @@ impl FluxScheme {
     /// Whether the flux reads the shock sensor ω (else it need not be computed).
     pub fn uses_shock_sensor(self) -> bool {
         matches!(self, Self::Hllc | Self::AusmPlusUp)
+    }
+
+    /// Whether the flux has HLL wave speeds, which `wave_speed_smoothing` smooths.
+    pub fn uses_wave_speeds(self) -> bool {
+        matches!(self, Self::Hll | Self::Hllc | Self::AusmPlusUp)
+    }
+
+    /// The flux of a cold start when the case gives no `start_flux`: Rusanov for
+    /// HLL, whose own first-order start-up stalled the coarse rod at 5.8e-7 (156
+    /// iterations) where a Rusanov start to 1e-4 reached 1e-10 in 23; none for the
+    /// others.
+    pub fn default_start_flux(self) -> Option<FluxScheme> {
+        match self {
+            Self::Hll => Some(Self::Rusanov),
+            _ => None,
+        }
     }
 
     /// λ of a mirror face (wall, symmetry) in units of (|u| + c)|S|, for the implicit
@@ -113,7 +144,7 @@ impl FluxScheme {
     pub fn mirror_stiffness(self) -> f64 {
         match self {
             Self::AusmPlusUp => 4.0,
-            Self::Hllc | Self::Rusanov | Self::Slau2 => 1.0,
+            Self::Hll | Self::Hllc | Self::Rusanov | Self::Slau2 => 1.0,
         }
     }
 }
@@ -124,8 +155,8 @@ pub struct FluxConstants {
     /// The free-stream Mach number (AUSM+-up's low-speed cut-off M_∞).
     pub mach_inf: f64,
     /// `[flow] wave_speed_smoothing`: the width, in units of the Roe-averaged sound
-    /// speed, of the smooth switches of the HLL wave speeds (HLLC, and the HLL part
-    /// of AUSM+-up) and of HLLC's star state (0: the exact switches; [`hllc`]).
+    /// speed, of the smooth switches of the HLL wave speeds (HLL, HLLC, and the HLL
+    /// part of AUSM+-up) and of HLLC's star state (0: the exact switches; [`hllc`]).
     pub wave_speed_smoothing: f64,
 }
 
@@ -178,11 +209,13 @@ mod tests {
     /// fully off and with smooth wave-speed switches: (flux, ω, smoothing).
     fn schemes() -> Vec<(FluxScheme, f64, f64)> {
         let mut v: Vec<_> = FluxScheme::ALL.iter().map(|&s| (s, 1.0, 0.0)).collect();
-        for s in FluxScheme::ALL
-            .into_iter()
-            .filter(|s| s.uses_shock_sensor())
-        {
-            v.extend([(s, 0.6, 0.0), (s, 0.0, 0.0), (s, 1.0, 0.1), (s, 0.6, 0.1)]);
+        for s in FluxScheme::ALL {
+            if s.uses_wave_speeds() {
+                v.push((s, 1.0, 0.1));
+            }
+            if s.uses_shock_sensor() {
+                v.extend([(s, 0.6, 0.0), (s, 0.0, 0.0), (s, 0.6, 0.1)]);
+            }
         }
         v
     }
@@ -231,7 +264,7 @@ mod tests {
         let r = state(0.9, [900.0, 1200.0, -10.0], 7.0e4); // uₙ = 1500, c ≈ 330
                                                            // SLAU2's mass flux is not exactly upwind here: with g = 0 it is the
                                                            // density-weighted ρ_L (ρ_L uₙL + ρ_R uₙR)/(ρ_L + ρ_R) (Kitamura & Shima 2013, Eq. 2b).
-        for s in [FluxScheme::AusmPlusUp, FluxScheme::Hllc] {
+        for s in [FluxScheme::AusmPlusUp, FluxScheme::Hll, FluxScheme::Hllc] {
             assert!(
                 close(
                     &s.flux(&g, &l, &r, &n, FluxConstants::exact(5.0), 1.0),
@@ -357,8 +390,8 @@ mod tests {
 
     /// At a full shock (ω → 0) the controlled HLLC and AUSM+-up are the HLL flux of
     /// Harten, Lax & van Leer (SIAM Rev. 25 (1983) 35–61) with Einfeldt's wave speeds,
-    /// written out here on its own; in between each is the convex blend
-    /// f F + (1 − f) F_HLL.
+    /// written out here on its own, which `hll` is whatever ω; in between each is
+    /// the convex blend f F + (1 − f) F_HLL.
     #[test]
     fn controlled_fluxes_are_hll_at_a_shock_and_blend_between() {
         let g = gas();
@@ -387,6 +420,10 @@ mod tests {
             .filter(|s| s.uses_shock_sensor())
             .collect();
         assert_eq!(controlled, [FluxScheme::AusmPlusUp, FluxScheme::Hllc]);
+        for omega in [0.0, 1.0] {
+            let plain = FluxScheme::Hll.flux(&g, &l, &r, &n, FluxConstants::exact(5.25), omega);
+            assert!(close(&plain, &hll, 1e-12), "hll: {plain:?} != {hll:?}");
+        }
         for s in controlled {
             let at = |omega: f64| s.flux(&g, &l, &r, &n, FluxConstants::exact(5.25), omega);
             assert!(
