@@ -245,6 +245,9 @@ pub fn run_warnings(
     out
 }
 
+/// Which fluxes read a `[flow]` key.
+type ReadBy = fn(FluxScheme) -> bool;
+
 /// Notes on `[flow]` keys set away from their defaults that no flux of the case
 /// reads (as the flux or as the start flux): `shock_sensor` and `hll_share` act in
 /// `hllc` and `ausm+up` only, `wave_speed_smoothing` in those and `hll`.
@@ -253,41 +256,39 @@ pub fn unused_flow_keys(case: &Case) -> Vec<Warning> {
     let fluxes: Vec<FluxScheme> = std::iter::once(flow.flux)
         .chain(crate::problem::flow::start_flux(case))
         .collect();
-    let read_by = |reads: fn(FluxScheme) -> bool| fluxes.iter().any(|&f| reads(f));
-    let (sensor, speeds) = (
-        read_by(FluxScheme::uses_shock_sensor),
-        read_by(FluxScheme::uses_wave_speeds),
-    );
-    let keys = [
+    // (key, which fluxes read it, set away from its default)
+    let keys: [(&str, ReadBy, bool); 3] = [
         (
             "shock_sensor",
-            "hllc and ausm+up",
-            sensor,
+            FluxScheme::uses_shock_sensor,
             flow.shock_sensor != ShockSensor::default(),
         ),
         (
             "hll_share",
-            "hllc and ausm+up",
-            sensor,
+            FluxScheme::uses_shock_sensor,
             flow.hll_share != 0.0,
         ),
         (
             "wave_speed_smoothing",
-            "hll, hllc and ausm+up",
-            speeds,
+            FluxScheme::uses_wave_speeds,
             flow.wave_speed_smoothing.is_some_and(|w| w != 0.0),
         ),
     ];
     let names: Vec<&str> = fluxes.iter().map(|f| f.name()).collect();
     keys.iter()
-        .filter(|(_, _, read, set)| *set && !*read)
-        .map(|(key, readers, _, _)| {
+        .filter(|(_, reads, set)| *set && !fluxes.iter().any(|&f| reads(f)))
+        .map(|(key, reads, _)| {
+            let readers: Vec<&str> = FluxScheme::ALL
+                .into_iter()
+                .filter(|&f| reads(f))
+                .map(FluxScheme::name)
+                .collect();
             Warning::new(
                 "unused_key",
                 format!(
-                    "`[flow] {key}` in {} has no effect: only {readers} read it, the case \
-                     uses {}",
+                    "`[flow] {key}` in {} has no effect: only {} read it, the case uses {}",
                     case.file.display(),
+                    readers.join(", "),
                     names.join(" and ")
                 ),
                 None,

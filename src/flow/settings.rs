@@ -280,15 +280,15 @@ impl Numerics {
     }
 
     /// The defaults of the Euler model for a flux and time scheme: [`Default`] with
-    /// the limiter, the CFL growth, the per-cell update limit, the preconditioner
-    /// blend and the wave-speed smoothing of that pair.
+    /// the limiter, the CFL growth, the per-cell update limit and the
+    /// preconditioner blend of that pair (the wave-speed smoothing, by flux for
+    /// every model, is [`crate::case::FlowSpec::wave_speed_smoothing`]'s).
     pub fn euler_defaults(flux: FluxScheme, scheme: TimeScheme) -> Self {
         Self {
             preconditioner_blend: Self::default_preconditioner_blend(flux, scheme),
             limiter: Self::default_limiter(flux, scheme),
             cfl_growth: Self::default_cfl_growth(flux, scheme),
             max_relative_update: Self::default_max_relative_update(flux, scheme),
-            wave_speed_smoothing: Self::default_wave_speed_smoothing(flux),
             ..Self::default()
         }
     }
