@@ -6,7 +6,8 @@
 //! (`lusgs_blocks`, the solver's) and, for comparison, in the natural cell order
 //! (`lusgs_sequential`, one block: the order before the parallel sweeps), and the
 //! LU-SGS sweep alone likewise; and one Newton–Krylov iteration in its parts
-//! (Jacobian assembly, block ILU(0) factorisation and solve, FGMRES).
+//! (Jacobian assembly, block ILU(0) factorisation and solve, FGMRES), for Rusanov
+//! and for HLL with its defaults (`*_hll`, with its second-order residual).
 
 use std::path::Path;
 use std::time::Duration;
@@ -22,8 +23,8 @@ use aerorod::flow::jacobian::BlockMatrix;
 use aerorod::flow::lusgs::lusgs;
 use aerorod::flow::stepper::local_diagonal;
 use aerorod::flow::sweep_order::SweepOrder;
-use aerorod::flow::FlowModel;
 use aerorod::flow::{residual, Cons, Discretization, FlowState, Gas, ResidualOptions, Workspace};
+use aerorod::flow::{FlowModel, FluxConstants, FluxScheme, LimiterKind, Numerics};
 use aerorod::mesh::{rod_fluid_mesh, FluidMesh};
 use aerorod::problem::flow::flow_settings;
 use aerorod::problem::patches::PatchTable;
@@ -136,7 +137,25 @@ fn bench(c: &mut Criterion) {
             });
             profile(name, &mut || sweep(&p, d, &ws, &mut bufs));
         }
-        newton_parts(&mut g, &pool, &p, &blocks, &mut ws, &mut bufs);
+        newton_parts(&mut g, "rusanov", &pool, &p, &blocks, &mut ws, &mut bufs);
+        // HLL with its own defaults (van Albada, live; smooth wave speeds), whose
+        // Jacobian blocks are not Rusanov's.
+        let hll = Problem {
+            opt: ResidualOptions {
+                flux: FluxScheme::Hll,
+                limiter: LimiterKind::VanAlbada,
+                flux_constants: FluxConstants {
+                    wave_speed_smoothing: Numerics::default_wave_speed_smoothing(FluxScheme::Hll),
+                    ..p.opt.flux_constants
+                },
+                ..p.opt
+            },
+            ..p
+        };
+        g.bench_function("residual_second_order_hll", |b| {
+            b.iter(|| pool.install(|| residual(&mesh, &blocks, &hll.gas, &hll.opt, hll.u, &mut ws)))
+        });
+        newton_parts(&mut g, "hll", &pool, &hll, &blocks, &mut ws, &mut bufs);
         g.finish();
     }
 }
@@ -146,6 +165,7 @@ fn bench(c: &mut Criterion) {
 /// and one FGMRES(30) solve to 10⁻² with matrix-free second-order products.
 fn newton_parts(
     g: &mut criterion::BenchmarkGroup<criterion::measurement::WallTime>,
+    flux: &str,
     pool: &rayon::ThreadPool,
     p: &Problem,
     d: &Discretization,
@@ -179,18 +199,18 @@ fn newton_parts(
             None,
         )
     };
-    g.bench_function("newton_jacobian_assembly", |bch| {
+    g.bench_function(format!("newton_jacobian_assembly_{flux}"), |bch| {
         bch.iter(|| pool.install(|| assemble(&mut jac)))
     });
     let mut ilu = BlockIlu::new(&jac);
     let mut lu = jac.clone();
-    g.bench_function("newton_ilu0_factor", |bch| {
+    g.bench_function(format!("newton_ilu0_factor_{flux}"), |bch| {
         bch.iter(|| {
             lu.val.copy_from_slice(&jac.val);
             pool.install(|| ilu.factor(&mut lu))
         })
     });
-    g.bench_function("newton_ilu0_solve", |bch| {
+    g.bench_function(format!("newton_ilu0_solve_{flux}"), |bch| {
         bch.iter(|| pool.install(|| ilu.solve(&lu, &ws.residual, &mut b.du)))
     });
     let mut krylov = Krylov::new(mesh, 30);
@@ -207,7 +227,7 @@ fn newton_parts(
         diag: &weight,
         scale,
     };
-    g.bench_function("newton_fgmres30", |bch| {
+    g.bench_function(format!("newton_fgmres30_{flux}"), |bch| {
         bch.iter(|| {
             pool.install(|| {
                 let mut pre = |v: &[Cons], z: &mut [Cons]| ilu.solve(&lu, v, z);

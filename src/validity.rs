@@ -399,7 +399,14 @@ mod tests {
             .iter()
             .all(|w| !w.message.contains("wave_speed_smoothing")));
         assert!(
-            notes[0].message.contains("hll and rusanov"),
+            notes[0].message.ends_with("the case uses hll"),
+            "{}",
+            notes[0].message
+        );
+        case.spec.flow.start_flux = Some(FluxScheme::Rusanov);
+        let notes = unused_flow_keys(&case);
+        assert!(
+            notes[0].message.ends_with("the case uses hll and rusanov"),
             "{}",
             notes[0].message
         );

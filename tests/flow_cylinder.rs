@@ -344,18 +344,21 @@ fn ausm_plus_up_from_a_rusanov_start_converges_with_newton() {
     assert_cylinder(FluxScheme::AusmPlusUp, RUSANOV_START, 0.01);
 }
 
-/// HLL with its rod defaults (a Rusanov start, van Albada, smooth wave speeds
-/// w = 0.1), Newton warm to 1e-10. HLL has no anti-diffusion to switch, so the
-/// default flux's 1 % is asked. Measured: 34 Newton iterations to 4.9e-11 after 302
-/// of the Rusanov start, stagnation Cp 1.8135 (+0.10 %; Rusanov −0.62 %), stand-off
-/// 0.469 R.
+/// HLL with its rod defaults (its own start, van Albada, smooth wave speeds
+/// w = 0.1) to 1e-10 with Newton, and from a Rusanov start the same. HLL has no
+/// anti-diffusion to switch, so the default flux's 1 % is asked. Measured: from its
+/// own start 414 iterations to 4.4e-11 (the LU-SGS start-up included), 2.8 s; from
+/// the Rusanov start 34 Newton iterations to 4.9e-11 after 302; both stagnation Cp
+/// 1.8135 (+0.10 %; Rusanov −0.62 %), stand-off 0.469 R.
 #[test]
-fn hll_from_a_rusanov_start_converges_with_newton() {
-    let march = March {
-        limiter: LimiterKind::VanAlbada,
-        start_flux: Some(FluxScheme::Rusanov),
-        wave_speed_smoothing: Numerics::default_wave_speed_smoothing(FluxScheme::Hll),
-        ..NEWTON
-    };
-    assert_cylinder(FluxScheme::Hll, march, 0.01);
+fn hll_from_either_start_converges_with_newton() {
+    for start_flux in [None, Some(FluxScheme::Rusanov)] {
+        let march = March {
+            limiter: LimiterKind::VanAlbada,
+            start_flux,
+            wave_speed_smoothing: Numerics::default_wave_speed_smoothing(FluxScheme::Hll),
+            ..NEWTON
+        };
+        assert_cylinder(FluxScheme::Hll, march, 0.01);
+    }
 }

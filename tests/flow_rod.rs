@@ -314,28 +314,35 @@ fn hllc_with_smooth_wave_speeds_converges_the_medium_rod() {
     });
 }
 
-/// HLL with its defaults (a Rusanov start, van Albada, smooth wave speeds w = 0.1,
-/// half Rusanov's Jacobian in the preconditioner) within 100 iterations after the start, and a second path (CFL growth 1.5
-/// instead of 2) lands on the same discrete solution: 1e-8 relative, the room a
-/// 1e-10 residual leaves. Measured: 17 iterations to 2.8e-11 after the Rusanov
-/// start, C_D 1.2587669 (without the blend: 19 and 20 iterations, the two paths'
-/// C_D the same to 12 digits).
+/// HLL with its defaults (its own start, van Albada, smooth wave speeds w = 0.1,
+/// its exact Jacobian in the preconditioner) within 100 iterations on the rod's
+/// mesh, and two other paths land on the same discrete solution: a Rusanov start
+/// (`start_flux`: the sequencing level and the rod's mesh to 1e-4 with Rusanov,
+/// then HLL warm), and half Rusanov's Jacobian in the preconditioner. 1e-8
+/// relative is asked, the room a 1e-10 residual leaves. Measured: 66 iterations
+/// to 6.8e-11 (LU-SGS start-up included), C_D 1.2587669; 19 after the Rusanov
+/// start; 67 with the blend.
 #[test]
-fn hll_converges_the_coarse_rod_from_its_rusanov_start_to_one_answer() {
-    let hll = aerorod::flow::FluxScheme::Hll;
-    let (a, levels) = converged_with_levels(hll, 300, |_| {});
-    let start = levels.last().expect("the start solve");
-    assert_eq!(start.flux, aerorod::flow::FluxScheme::Rusanov);
-    assert_eq!(start.cells, a.prim.len());
+fn hll_converges_the_coarse_rod_from_either_start_to_one_answer() {
+    use aerorod::flow::FluxScheme::{Hll, Rusanov};
+    let (a, levels) = converged_with_levels(Hll, 300, |_| {});
+    assert!(levels.iter().all(|l| l.flux == Hll), "{levels:?}");
     assert!(a.iterations <= 100, "{} iterations", a.iterations);
-    let b = converged_at_second_order(hll, 300, |c| c.spec.flow.cfl_growth = Some(1.5));
-    assert!(((drag(&a) - drag(&b)) / drag(&a)).abs() < 1e-8);
+    let (b, levels) = converged_with_levels(Hll, 300, |c| c.spec.flow.start_flux = Some(Rusanov));
+    let start = levels.last().expect("the start solve");
+    assert_eq!((start.flux, start.cells), (Rusanov, b.prim.len()));
+    assert!(b.iterations <= 100, "{} iterations", b.iterations);
+    let c = converged_at_second_order(Hll, 300, |c| c.spec.flow.preconditioner_blend = Some(0.5));
+    for other in [&b, &c] {
+        assert!(((drag(&a) - drag(other)) / drag(&a)).abs() < 1e-8);
+    }
 }
 
 /// HLL with its defaults converges the medium rod (the grid study's second flux).
-/// Measured: 26 iterations to 4.7e-9 after the Rusanov start (94, 31 and 38
-/// iterations on the three levels), 67 s on 2 cores (Rusanov back to back: 42
-/// iterations, 29 s), C_D 1.2702725, 0.79 GB peak.
+/// Measured: 84 iterations and 210 Krylov steps to 6.4e-9 after the sequencing
+/// levels (188 and 58 iterations), 54.9 s on 2 cores (57.5 s with half Rusanov's
+/// Jacobian, 61.7 s after a Rusanov start; Rusanov itself: 42 iterations, 29 s),
+/// C_D 1.2702725, 0.74 GB peak.
 #[test]
 #[ignore = "study: the medium rod, 2–4 minutes on 2 cores"]
 fn hll_converges_the_medium_rod() {

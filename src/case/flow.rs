@@ -4,7 +4,7 @@
 //! ```toml
 //! [flow]
 //! flux = "rusanov"          # rusanov (default) | hll | slau2 | ausm+up | hllc
-//! # start_flux = "rusanov"  # cold start with this flux to a drop of 1e-4, then `flux` (default: rusanov for hll)
+//! # start_flux = "rusanov"  # cold start with this flux to a drop of 1e-4, then `flux` (default: none)
 //! order = 2                 # 1 | 2 (MUSCL)
 //! limiter = "venkatakrishnan"  # venkatakrishnan | van-albada (default: by flux)
 //! # shock_sensor = "min"   # hllc, ausm+up: min | smooth (their anti-diffusion control)
@@ -33,9 +33,8 @@ pub struct FlowSpec {
     /// Inviscid flux.
     pub flux: FluxScheme,
     /// The flux of a cold start (its grid sequencing included), solved to a drop
-    /// of 1e-4 before `flux` takes over warm (default: by flux,
-    /// [`FluxScheme::default_start_flux`]: `rusanov` for `hll`, else none; equal to
-    /// `flux`: none; [`crate::problem::FlowProblem::sequenced_start`]).
+    /// of 1e-4 before `flux` takes over warm (default and equal to `flux`: none;
+    /// [`crate::problem::FlowProblem::sequenced_start`]).
     pub start_flux: Option<FluxScheme>,
     /// Spatial order, 1 or 2.
     pub order: u8,

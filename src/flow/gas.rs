@@ -154,18 +154,29 @@ impl Gas {
     }
 
     /// ∂(|uₙ| + c)/∂U at `w`, the gradient of [`Self::max_wave_speed`]:
-    /// sign(uₙ) [−uₙ, nᵀ, 0]/ρ + γ/(2ρc) [½(γ−1)q² − p/ρ, −(γ−1)uᵀ, γ−1].
+    /// sign(uₙ) ∂uₙ/∂U + ∂c/∂U.
     pub fn max_wave_speed_gradient(&self, w: &Prim, n: &Vec3) -> SVector<f64, 5> {
-        let (u, un, g1) = (w.vel, w.vel.dot(n), self.gm1);
-        let sign = if un < 0.0 { -1.0 } else { 1.0 };
+        let sign = if w.vel.dot(n) < 0.0 { -1.0 } else { 1.0 };
+        self.normal_velocity_gradient(w, n) * sign + self.sound_speed_gradient(w)
+    }
+
+    /// ∂uₙ/∂U = [−uₙ, nᵀ, 0]/ρ at `w`.
+    pub fn normal_velocity_gradient(&self, w: &Prim, n: &Vec3) -> SVector<f64, 5> {
+        let un = w.vel.dot(n);
+        SVector::<f64, 5>::new(-un, n.x, n.y, n.z, 0.0) / w.rho
+    }
+
+    /// ∂c/∂U = γ/(2ρc) [½(γ−1)q² − p/ρ, −(γ−1)uᵀ, γ−1] at `w` (c² = γ p/ρ).
+    pub fn sound_speed_gradient(&self, w: &Prim) -> SVector<f64, 5> {
+        let (u, g1) = (w.vel, self.gm1);
         let k = self.gamma / (2.0 * w.rho * self.sound_speed(w));
-        let mut g = SVector::<f64, 5>::zeros();
-        g[0] = -sign * un / w.rho + k * (0.5 * g1 * u.norm_squared() - w.p / w.rho);
-        for j in 0..3 {
-            g[j + 1] = sign * n[j] / w.rho - k * g1 * u[j];
-        }
-        g[4] = k * g1;
-        g
+        SVector::<f64, 5>::new(
+            0.5 * g1 * u.norm_squared() - w.p / w.rho,
+            -g1 * u.x,
+            -g1 * u.y,
+            -g1 * u.z,
+            g1,
+        ) * k
     }
 
     /// |u| + c, m/s: the face spectral radius of the implicit operator. It bounds the

@@ -3,8 +3,8 @@
 //! condition, the preconditioner of the Newton–Krylov stepper ([`super::newton`]).
 //!
 //! R₁_i = Σ_f ±F̂(U_o, U_n; n_f)|S_f| (first order, ghost states G(U_o) on the
-//! boundary). An internal face's ∂F̂/∂U_o and ∂F̂/∂U_n are exact for Rusanov
-//! (analytic, [`super::flux::rusanov_jacobians`]); for the other fluxes, and on the
+//! boundary). An internal face's ∂F̂/∂U_o and ∂F̂/∂U_n are exact for Rusanov and HLL
+//! ([`FluxScheme::exact_jacobians`]); for the other fluxes, and on the
 //! boundary (the total derivative through the ghost), they are taken by one-sided
 //! differences in the conservative variables with steps h_k = 10⁻⁷ (|U_k| + 10⁻² s_k),
 //! s the free-stream scales: truncation and round-off errors ≈ 10⁻⁷ relative, ample
@@ -236,10 +236,10 @@ impl FaceFlux<'_> {
         m
     }
 
-    /// [∂F̂/∂U_L, ∂F̂/∂U_R] of an internal face: exact for Rusanov
-    /// ([`super::flux::rusanov_jacobians`]), else by differences (each side's
-    /// primitive state and the unperturbed flux computed once), blended with
-    /// Rusanov's as (1 − s) J + s J_Rusanov, s = `rusanov_share`.
+    /// [∂F̂/∂U_L, ∂F̂/∂U_R] of an internal face: exact for Rusanov and HLL
+    /// ([`FluxScheme::exact_jacobians`]), else by differences (each side's primitive
+    /// state and the unperturbed flux computed once), blended with Rusanov's as
+    /// (1 − s) J + s J_Rusanov, s = `rusanov_share`.
     fn internal(&self, ul: &Cons, ur: &Cons, n: &crate::Vec3, omega: f64) -> [Block; 2] {
         let (l, r) = (self.gas.to_prim(ul), self.gas.to_prim(ur));
         let rusanov = || super::flux::rusanov_jacobians(self.gas, &l, &r, n);
@@ -247,12 +247,17 @@ impl FaceFlux<'_> {
         if self.flux == FluxScheme::Rusanov || s == 1.0 {
             return rusanov();
         }
-        let f = |a: &Prim, b: &Prim| self.flux.flux(self.gas, a, b, n, self.consts, omega);
-        let f0 = Vec5::from(f(&l, &r));
-        let own = [
-            self.columns(ul, f0, |x| f(&self.gas.to_prim(x), &r)),
-            self.columns(ur, f0, |x| f(&l, &self.gas.to_prim(x))),
-        ];
+        let own = self
+            .flux
+            .exact_jacobians(self.gas, (&l, &r), n, self.consts)
+            .unwrap_or_else(|| {
+                let f = |a: &Prim, b: &Prim| self.flux.flux(self.gas, a, b, n, self.consts, omega);
+                let f0 = Vec5::from(f(&l, &r));
+                [
+                    self.columns(ul, f0, |x| f(&self.gas.to_prim(x), &r)),
+                    self.columns(ur, f0, |x| f(&l, &self.gas.to_prim(x))),
+                ]
+            });
         if s == 0.0 {
             return own;
         }

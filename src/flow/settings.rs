@@ -259,7 +259,7 @@ impl Numerics {
     }
 
     /// The preconditioner blend when the case gives none (`preconditioner_blend`):
-    /// ½ for Newton with SLAU2 or HLL, 0 otherwise. On the medium rod the block ILU(0) of
+    /// ½ for Newton with SLAU2, 0 otherwise. On the medium rod the block ILU(0) of
     /// SLAU2's own first-order Jacobian is unstable: its preconditioned vectors
     /// reach 10⁴–10⁶ free-stream units at the low-speed leeward wall (≤ 8 on the
     /// coarse rod), the linear solves fail at CFL above 50, and the solve took 466
@@ -268,13 +268,14 @@ impl Numerics {
     /// of ¼ stalled on the medium rod at 6e-7, Rusanov's alone took 113 on the
     /// coarse). HLLC took 128 iterations with ½ instead of 91, AUSM+-up 86 as
     /// before, so they keep their own (docs/flow.md, *SLAU2 on the medium rod*).
-    /// HLL takes ½ too: from the Rusanov start the fine rod took 63 iterations to
-    /// 1e-8 with it and 87 with its own Jacobian alone, whose SER CFL fell back 14
-    /// times (to 1.3e5 at the lowest; coarse rod 23 against 24 iterations, medium
-    /// 26 against 29; docs/flow.md, *HLL on every grid*).
+    /// HLL took ½ while it started from Rusanov with a differenced Jacobian (fine
+    /// rod 63 iterations against 87). From its own start with its exact Jacobian,
+    /// its own alone takes fewer Krylov steps on every grid: coarse rod 66
+    /// iterations against 67, medium 84 and 210 Krylov steps against 85 and 233,
+    /// fine 134 and 736 against 132 and 875 (docs/flow.md, *The exact HLL Jacobian*).
     pub fn default_preconditioner_blend(flux: FluxScheme, scheme: TimeScheme) -> f64 {
         match (scheme, flux) {
-            (TimeScheme::Newton, FluxScheme::Slau2 | FluxScheme::Hll) => 0.5,
+            (TimeScheme::Newton, FluxScheme::Slau2) => 0.5,
             _ => 0.0,
         }
     }

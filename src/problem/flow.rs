@@ -223,13 +223,10 @@ impl FlowProblem {
 }
 
 /// The flux a cold start of `case` begins with when it is not the case's flux
-/// (`[flow] start_flux`, else [`FluxScheme::default_start_flux`]; a start flux
-/// equal to the flux means none).
+/// (`[flow] start_flux`; a start flux equal to the flux means none).
 pub fn start_flux(case: &Case) -> Option<FluxScheme> {
     let flow = &case.spec.flow;
-    flow.start_flux
-        .or(flow.flux.default_start_flux())
-        .filter(|&f| f != flow.flux)
+    flow.start_flux.filter(|&f| f != flow.flux)
 }
 
 /// `case` with its [`start_flux`] as the flux and its residual drop at most

@@ -11,6 +11,7 @@
 //! formula; `[flow] wave_speed_smoothing` makes those minima and maxima smooth.
 
 use crate::flow::gas::{Cons, Gas, Prim};
+use crate::flow::jacobian::{Block, Vec5};
 use crate::Vec3;
 
 /// f = ω³ from the multidimensional pressure sensor ω = min p_min/p_max over the
@@ -25,7 +26,105 @@ pub fn antidiffusion_weight(omega: f64) -> f64 {
 /// min(a, b), equal to it far from a = b, and infinitely differentiable for d > 0.
 #[inline]
 fn smooth_min(a: f64, b: f64, d: f64) -> f64 {
-    0.5 * (a + b - ((a - b) * (a - b) + d * d).sqrt())
+    smooth_min_with_partials(a, b, d).0
+}
+
+/// [`smooth_min`] and its partial derivatives (∂/∂a, ∂/∂b, ∂/∂d) = (½(1 − t),
+/// ½(1 + t), −½ d/ρ), ρ = √((a − b)² + d²), t = (a − b)/ρ.
+#[inline]
+fn smooth_min_with_partials(a: f64, b: f64, d: f64) -> (f64, [f64; 3]) {
+    let root = ((a - b) * (a - b) + d * d).sqrt();
+    let t = (a - b) / root;
+    (
+        0.5 * (a + b - root),
+        [0.5 * (1.0 - t), 0.5 * (1.0 + t), -0.5 * d / root],
+    )
+}
+
+/// The four speeds Einfeldt's estimates choose from: the one-sided uₙL − c_L and
+/// uₙR + c_R, and the Roe-averaged ũₙ and c̃ (Toro, Eq. 10.52: √ρ-weighted u and H,
+/// c̃² = (γ−1)(H̃ − |ũ|²/2)).
+struct Estimates {
+    left: f64,
+    right: f64,
+    un: f64,
+    c: f64,
+}
+
+impl Estimates {
+    /// The estimates of the face with unit normal `n` and Roe averages `roe`.
+    #[inline]
+    fn new(gas: &Gas, l: &Prim, r: &Prim, n: &Vec3, roe: &Roe) -> Self {
+        Self {
+            left: l.vel.dot(n) - gas.sound_speed(l),
+            right: r.vel.dot(n) + gas.sound_speed(r),
+            un: roe.vel.dot(n),
+            c: roe.c,
+        }
+    }
+
+    /// (S_L, S_R), with `smoothing` w > 0 the [`smooth_min`] of width w c̃ in place of
+    /// every minimum and maximum (see [`einfeldt_speeds`]).
+    #[inline]
+    fn speeds(&self, smoothing: f64) -> (f64, f64) {
+        let (a, b, c) = (self.left, self.right, self.c);
+        if smoothing > 0.0 {
+            let d = smoothing * c;
+            let smooth_max = |x: f64, y: f64| -smooth_min(-x, -y, d);
+            return (
+                smooth_min(smooth_min(a, self.un - c, d), 0.0, d),
+                smooth_max(smooth_max(b, self.un + c), 0.0),
+            );
+        }
+        (a.min(self.un - c), b.max(self.un + c))
+    }
+}
+
+/// The Roe averages of a face: ũ, H̃ and c̃ with the weights √ρ.
+struct Roe {
+    /// √ρ_L, √ρ_R.
+    root: [f64; 2],
+    vel: Vec3,
+    h: f64,
+    c: f64,
+}
+
+impl Roe {
+    #[inline]
+    fn new(gas: &Gas, l: &Prim, r: &Prim) -> Self {
+        let root = [l.rho.sqrt(), r.rho.sqrt()];
+        let wgt = 1.0 / (root[0] + root[1]);
+        let vel = (l.vel * root[0] + r.vel * root[1]) * wgt;
+        let h = (gas.total_enthalpy(l) * root[0] + gas.total_enthalpy(r) * root[1]) * wgt;
+        // c̃² > 0 for physical states; the floor keeps round-off from a root of < 0.
+        let c = (gas.gm1 * (h - 0.5 * vel.norm_squared()))
+            .max(1e-300)
+            .sqrt();
+        Self { root, vel, h, c }
+    }
+
+    /// (∂ũₙ/∂U, ∂c̃/∂U) with respect to the state `w` of side `k` (0: L, 1: R). With
+    /// R = √ρ of that side and W = √ρ_L + √ρ_R:
+    /// ∂ũ/∂U = [−(u + ũ)/2, I, 0] / (R W),
+    /// ∂H̃/∂U = [(γ−1)q² − H − H̃)/2, −(γ−1)uᵀ, γ] / (R W),
+    /// ∂c̃/∂U = (γ−1)/(2c̃) (∂H̃/∂U − ũᵀ ∂ũ/∂U).
+    fn gradients(&self, gas: &Gas, w: &Prim, n: &Vec3, k: usize) -> [Vec5; 2] {
+        let g1 = gas.gm1;
+        let s = 1.0 / (self.root[k] * (self.root[0] + self.root[1]));
+        let mass = -0.5 * (w.vel + self.vel);
+        let d_un = Vec5::new(mass.dot(n), n.x, n.y, n.z, 0.0) * s;
+        let h = gas.total_enthalpy(w);
+        let d_h = Vec5::new(
+            0.5 * (g1 * w.vel.norm_squared() - h - self.h),
+            -g1 * w.vel.x,
+            -g1 * w.vel.y,
+            -g1 * w.vel.z,
+            gas.gamma,
+        ) * s;
+        let u = self.vel;
+        let u_d_u = Vec5::new(u.dot(&mass), u.x, u.y, u.z, 0.0) * s;
+        [d_un, (d_h - u_d_u) * (0.5 * g1 / self.c)]
+    }
 }
 
 /// Einfeldt's wave-speed estimates (S_L, S_R) for the face with unit normal `n`.
@@ -41,26 +140,118 @@ pub(super) fn einfeldt_speeds(
     n: &Vec3,
     smoothing: f64,
 ) -> (f64, f64) {
-    let (cl, cr) = (gas.sound_speed(l), gas.sound_speed(r));
-    let (hl, hr) = (gas.total_enthalpy(l), gas.total_enthalpy(r));
-    let (sl, sr) = (l.rho.sqrt(), r.rho.sqrt());
-    let wgt = 1.0 / (sl + sr);
-    let vel = (l.vel * sl + r.vel * sr) * wgt;
-    let h = (hl * sl + hr * sr) * wgt;
-    let c = (gas.gm1 * (h - 0.5 * vel.norm_squared()))
-        .max(1e-300)
-        .sqrt();
-    let un = vel.dot(n);
-    let (left, right) = (l.vel.dot(n) - cl, r.vel.dot(n) + cr);
-    if smoothing > 0.0 {
+    Estimates::new(gas, l, r, n, &Roe::new(gas, l, r)).speeds(smoothing)
+}
+
+/// The gradients [∂S/∂U_L, ∂S/∂U_R] of S_L and of S_R of [`einfeldt_speeds`], by
+/// the chain rule through its minima ([`smooth_min_with_partials`]; with exact
+/// switches the gradient of the estimate chosen) and the Roe averages
+/// ([`Roe::gradients`]), ∂(uₙ ∓ c)/∂U of each side by
+/// [`Gas::normal_velocity_gradient`] and [`Gas::sound_speed_gradient`].
+fn einfeldt_speed_gradients(
+    gas: &Gas,
+    l: &Prim,
+    r: &Prim,
+    n: &Vec3,
+    smoothing: f64,
+) -> [[Vec5; 2]; 2] {
+    let roe = Roe::new(gas, l, r);
+    let e = Estimates::new(gas, l, r, n, &roe);
+    let (c, zero) = (e.c, Vec5::zeros());
+    let [(dun_l, dc_l), (dun_r, dc_r)] = [(l, 0), (r, 1)].map(|(w, k)| {
+        let [d_un, d_c] = roe.gradients(gas, w, n, k);
+        (d_un, d_c)
+    });
+    // Per side: (∂ũₙ, ∂c̃, ∂left, ∂right).
+    let sides = [
+        (
+            dun_l,
+            dc_l,
+            gas.normal_velocity_gradient(l, n) - gas.sound_speed_gradient(l),
+            zero,
+        ),
+        (
+            dun_r,
+            dc_r,
+            zero,
+            gas.normal_velocity_gradient(r, n) + gas.sound_speed_gradient(r),
+        ),
+    ];
+    // ∂S/∂(left, right, ũₙ, c̃).
+    let (d_sl, d_sr): ([f64; 4], [f64; 4]) = if smoothing > 0.0 {
         let d = smoothing * c;
-        let smooth_max = |a: f64, b: f64| -smooth_min(-a, -b, d);
-        return (
-            smooth_min(smooth_min(left, un - c, d), 0.0, d),
-            smooth_max(smooth_max(right, un + c), 0.0),
-        );
+        let (inner, p) = smooth_min_with_partials(e.left, e.un - c, d);
+        let (_, q) = smooth_min_with_partials(inner, 0.0, d);
+        let sl = [
+            q[0] * p[0],
+            0.0,
+            q[0] * p[1],
+            q[0] * (-p[1] + p[2] * smoothing) + q[2] * smoothing,
+        ];
+        // S_R = −smooth_min(−smooth_max(right, ũₙ + c̃), 0), smooth_max(x, y) = −smooth_min(−x, −y).
+        let (inner, p) = smooth_min_with_partials(-e.right, -(e.un + c), d);
+        let (_, q) = smooth_min_with_partials(inner, 0.0, d);
+        let sr = [
+            0.0,
+            q[0] * p[0],
+            q[0] * p[1],
+            q[0] * (p[1] - p[2] * smoothing) - q[2] * smoothing,
+        ];
+        (sl, sr)
+    } else {
+        let sl = if e.left <= e.un - c {
+            [1.0, 0.0, 0.0, 0.0]
+        } else {
+            [0.0, 0.0, 1.0, -1.0]
+        };
+        let sr = if e.right >= e.un + c {
+            [0.0, 1.0, 0.0, 0.0]
+        } else {
+            [0.0, 0.0, 1.0, 1.0]
+        };
+        (sl, sr)
+    };
+    let chain = |d: [f64; 4]| {
+        sides.map(|(d_un, d_c, d_left, d_right)| {
+            d_left * d[0] + d_right * d[1] + d_un * d[2] + d_c * d[3]
+        })
+    };
+    [chain(d_sl), chain(d_sr)]
+}
+
+/// [∂F/∂U_L, ∂F/∂U_R] of the HLL flux, exact. With D = S_R − S_L:
+/// ∂F/∂U_L = (S_R A_L − S_L S_R I)/D + (∂F/∂S_L) ∇_L S_Lᵀ + (∂F/∂S_R) ∇_L S_Rᵀ,
+/// ∂F/∂U_R = (S_L S_R I − S_L A_R)/D + (∂F/∂S_L) ∇_R S_Lᵀ + (∂F/∂S_R) ∇_R S_Rᵀ,
+/// ∂F/∂S_L = (F − F_R + S_R ΔU)/D, ∂F/∂S_R = (F_L + S_L ΔU − F)/D, A the Euler
+/// normal-flux Jacobian and ∇S from [`einfeldt_speed_gradients`]; the upwind
+/// cases (exact speeds, S_L ≥ 0 or S_R ≤ 0) are [A_L, 0] and [0, A_R].
+pub fn hll_jacobians(gas: &Gas, l: &Prim, r: &Prim, n: &Vec3, smoothing: f64) -> [Block; 2] {
+    let (s_l, s_r) = einfeldt_speeds(gas, l, r, n, smoothing);
+    let (al, ar) = (
+        gas.normal_flux_jacobian(l, n),
+        gas.normal_flux_jacobian(r, n),
+    );
+    if s_l >= 0.0 {
+        return [al, Block::zeros()];
     }
-    (left.min(un - c), right.max(un + c))
+    if s_r <= 0.0 {
+        return [Block::zeros(), ar];
+    }
+    let (fl, fr) = (
+        Vec5::from(gas.normal_flux(l, n)),
+        Vec5::from(gas.normal_flux(r, n)),
+    );
+    let jump = Vec5::from(gas.to_cons(r)) - Vec5::from(gas.to_cons(l));
+    let inv = 1.0 / (s_r - s_l);
+    let f = (fl * s_r - fr * s_l + jump * (s_l * s_r)) * inv;
+    let (df_dsl, df_dsr) = ((f - fr + jump * s_r) * inv, (fl + jump * s_l - f) * inv);
+    let [ds_l, ds_r] = einfeldt_speed_gradients(gas, l, r, n, smoothing);
+    let identity = Block::identity() * (s_l * s_r * inv);
+    let speeds = |k: usize| df_dsl * ds_l[k].transpose() + df_dsr * ds_r[k].transpose();
+    [
+        al * (s_r * inv) - identity + speeds(0),
+        identity - ar * (s_l * inv) + speeds(1),
+    ]
 }
 
 /// HLL flux per unit area; `n` is the unit normal from L to R, `smoothing` the

@@ -13,7 +13,7 @@ mod rusanov;
 mod slau2;
 
 pub use ausm_plus_up::ausm_plus_up;
-pub use hll::{antidiffusion_weight, hll, towards_hll};
+pub use hll::{antidiffusion_weight, hll, hll_jacobians, towards_hll};
 pub use hllc::hllc;
 pub use rusanov::{rusanov, rusanov_jacobians};
 pub use slau2::slau2;
@@ -21,6 +21,7 @@ pub use slau2::slau2;
 use serde::{Deserialize, Serialize};
 
 use super::gas::{Cons, Gas, Prim};
+use super::jacobian::Block;
 use crate::Vec3;
 
 /// The flux scheme (`[flow] flux`).
@@ -112,6 +113,22 @@ impl FluxScheme {
         }
     }
 
+    /// [∂F̂/∂U_L, ∂F̂/∂U_R] where they are known exactly (Rusanov, HLL); None: the
+    /// Jacobian takes differences of [`Self::flux`].
+    pub fn exact_jacobians(
+        self,
+        gas: &Gas,
+        (l, r): (&Prim, &Prim),
+        n: &Vec3,
+        k: FluxConstants,
+    ) -> Option<[Block; 2]> {
+        match self {
+            Self::Hll => Some(hll_jacobians(gas, l, r, n, k.wave_speed_smoothing)),
+            Self::Rusanov => Some(rusanov_jacobians(gas, l, r, n)),
+            Self::AusmPlusUp | Self::Hllc | Self::Slau2 => None,
+        }
+    }
+
     /// Whether the flux reads the shock sensor ω (else it need not be computed).
     pub fn uses_shock_sensor(self) -> bool {
         matches!(self, Self::Hllc | Self::AusmPlusUp)
@@ -120,17 +137,6 @@ impl FluxScheme {
     /// Whether the flux has HLL wave speeds, which `wave_speed_smoothing` smooths.
     pub fn uses_wave_speeds(self) -> bool {
         matches!(self, Self::Hll | Self::Hllc | Self::AusmPlusUp)
-    }
-
-    /// The flux of a cold start when the case gives no `start_flux`: Rusanov for
-    /// HLL, whose own first-order start-up stalled the coarse rod at 5.8e-7 (156
-    /// iterations) where a Rusanov start to 1e-4 reached 1e-10 in 23; none for the
-    /// others.
-    pub fn default_start_flux(self) -> Option<FluxScheme> {
-        match self {
-            Self::Hll => Some(Self::Rusanov),
-            _ => None,
-        }
     }
 
     /// λ of a mirror face (wall, symmetry) in units of (|u| + c)|S|, for the implicit
@@ -234,6 +240,76 @@ mod tests {
             state(5.0, [-5.0, 2.0, 1.0], 2.0e6),          // near rest, high p
             state(0.01, [-2500.0, 300.0, -100.0], 500.0), // hypersonic, thin
         ]
+    }
+
+    /// The exact Jacobians of every flux that has them against central differences
+    /// of the flux itself, steps h_k = 10⁻⁶ of each conservative scale: the flux
+    /// change over a step, J e_k h_k, to 10⁻¹² of the flux's size per component
+    /// (truncation ≈ 10⁻¹², round-off ≈ 10⁻¹⁶ of it), 10⁻¹⁰ with smooth wave speeds,
+    /// whose curvature grows as 1/(w c̃) (measured below 10⁻¹¹ at w = 0.1). Faces
+    /// subsonic, supersonic either way (λ from the left, then from the right side;
+    /// for HLL both upwind cases) and in reversed flow, on an oblique normal.
+    #[test]
+    fn exact_jacobians_match_central_differences() {
+        let gas = gas();
+        let n = Vec3::new(0.48, -0.6, 0.64);
+        let slow = state(1.2, [100.0, 20.0, -5.0], 1.0e5);
+        let fast = state(0.3, [1500.0, -200.0, 50.0], 2.0e4);
+        let dense = state(2.5, [300.0, 100.0, -80.0], 6.0e5);
+        let cases = [
+            (slow, state(1.1, [90.0, 30.0, 10.0], 0.9e5)),
+            (fast, dense),
+            (dense, fast),
+            (state(1.0, [-400.0, 250.0, -300.0], 1.0e5), slow),
+            (fast, state(0.35, [1400.0, -150.0, 80.0], 2.5e4)),
+            (
+                state(0.35, [-1400.0, 150.0, -80.0], 2.5e4),
+                state(0.3, [-1500.0, 200.0, -50.0], 2.0e4),
+            ),
+        ];
+        let schemes = [
+            (FluxScheme::Rusanov, 0.0),
+            (FluxScheme::Hll, 0.0),
+            (FluxScheme::Hll, 0.1),
+        ];
+        for (scheme, smoothing) in schemes {
+            let k = at_mach(5.0, smoothing);
+            let tol = if smoothing > 0.0 { 1e-10 } else { 1e-12 };
+            for (l, r) in cases {
+                let exact = scheme.exact_jacobians(&gas, (&l, &r), &n, k).unwrap();
+                let (ul, ur) = (gas.to_cons(&l), gas.to_cons(&r));
+                let (fl, fr) = (gas.normal_flux(&l, &n), gas.normal_flux(&r, &n));
+                let lam = gas.max_wave_speed(&l, &n).max(gas.max_wave_speed(&r, &n));
+                let size: [f64; 5] = std::array::from_fn(|i| {
+                    fl[i].abs() + fr[i].abs() + lam * (ul[i].abs() + ur[i].abs())
+                });
+                for (side, jac) in exact.iter().enumerate() {
+                    let u0 = if side == 0 { ul } else { ur };
+                    let speed = 400.0 * u0[0];
+                    let scale = [u0[0], speed, speed, speed, u0[4]];
+                    for j in 0..5 {
+                        let h = 1e-6 * scale[j];
+                        let flux_at = |dh: f64| {
+                            let mut u = u0;
+                            u[j] += dh;
+                            let w = gas.to_prim(&u);
+                            let (a, b) = if side == 0 { (w, r) } else { (l, w) };
+                            scheme.flux(&gas, &a, &b, &n, k, 1.0)
+                        };
+                        let (fp, fm) = (flux_at(h), flux_at(-h));
+                        for i in 0..5 {
+                            let change = 0.5 * (fp[i] - fm[i]);
+                            assert!(
+                                (jac[(i, j)] * h - change).abs() <= tol * size[i],
+                                "{scheme} (w {smoothing}), side {side}, dF{i}/dU{j}: exact {} against {}",
+                                jac[(i, j)],
+                                change / h
+                            );
+                        }
+                    }
+                }
+            }
+        }
     }
 
     /// Consistency F̂(u, u; n) = F(u)·n: exact for any consistent flux, so the
