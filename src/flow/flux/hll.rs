@@ -78,6 +78,46 @@ impl Estimates {
         }
         (a.min(self.un - c), b.max(self.un + c))
     }
+
+    /// The partial derivatives of S_L and of S_R of [`Self::speeds`] with respect to
+    /// (left, right, ũₙ, c̃): through the two nested minima of each (their widths
+    /// w c̃ included), or, with exact switches, those of the estimate chosen.
+    fn speed_partials(&self, smoothing: f64) -> [[f64; 4]; 2] {
+        let (c, w) = (self.c, smoothing);
+        if w > 0.0 {
+            let d = w * c;
+            let (inner, p) = smooth_min_with_partials(self.left, self.un - c, d);
+            let (_, q) = smooth_min_with_partials(inner, 0.0, d);
+            let sl = [
+                q[0] * p[0],
+                0.0,
+                q[0] * p[1],
+                q[0] * (p[2] * w - p[1]) + q[2] * w,
+            ];
+            // S_R = −smooth_min(−smooth_max(right, ũₙ + c̃), 0), with
+            // smooth_max(x, y) = −smooth_min(−x, −y).
+            let (inner, p) = smooth_min_with_partials(-self.right, -(self.un + c), d);
+            let (_, q) = smooth_min_with_partials(inner, 0.0, d);
+            let sr = [
+                0.0,
+                q[0] * p[0],
+                q[0] * p[1],
+                q[0] * (p[1] - p[2] * w) - q[2] * w,
+            ];
+            return [sl, sr];
+        }
+        let sl = if self.left <= self.un - c {
+            [1.0, 0.0, 0.0, 0.0]
+        } else {
+            [0.0, 0.0, 1.0, -1.0]
+        };
+        let sr = if self.right >= self.un + c {
+            [0.0, 1.0, 0.0, 0.0]
+        } else {
+            [0.0, 0.0, 1.0, 1.0]
+        };
+        [sl, sr]
+    }
 }
 
 /// The Roe averages of a face: ũ, H̃ and c̃ with the weights √ρ.
@@ -156,67 +196,21 @@ fn einfeldt_speed_gradients(
     smoothing: f64,
 ) -> [[Vec5; 2]; 2] {
     let roe = Roe::new(gas, l, r);
-    let e = Estimates::new(gas, l, r, n, &roe);
-    let (c, zero) = (e.c, Vec5::zeros());
-    let [(dun_l, dc_l), (dun_r, dc_r)] = [(l, 0), (r, 1)].map(|(w, k)| {
-        let [d_un, d_c] = roe.gradients(gas, w, n, k);
-        (d_un, d_c)
-    });
-    // Per side: (∂ũₙ, ∂c̃, ∂left, ∂right).
+    let partials = Estimates::new(gas, l, r, n, &roe).speed_partials(smoothing);
+    let one_sided = |w: &Prim, sign: f64| {
+        gas.normal_velocity_gradient(w, n) + gas.sound_speed_gradient(w) * sign
+    };
+    let zero = Vec5::zeros();
+    // Per side k: the gradients of (left, right, ũₙ, c̃) with respect to U_k.
     let sides = [
-        (
-            dun_l,
-            dc_l,
-            gas.normal_velocity_gradient(l, n) - gas.sound_speed_gradient(l),
-            zero,
-        ),
-        (
-            dun_r,
-            dc_r,
-            zero,
-            gas.normal_velocity_gradient(r, n) + gas.sound_speed_gradient(r),
-        ),
-    ];
-    // ∂S/∂(left, right, ũₙ, c̃).
-    let (d_sl, d_sr): ([f64; 4], [f64; 4]) = if smoothing > 0.0 {
-        let d = smoothing * c;
-        let (inner, p) = smooth_min_with_partials(e.left, e.un - c, d);
-        let (_, q) = smooth_min_with_partials(inner, 0.0, d);
-        let sl = [
-            q[0] * p[0],
-            0.0,
-            q[0] * p[1],
-            q[0] * (-p[1] + p[2] * smoothing) + q[2] * smoothing,
-        ];
-        // S_R = −smooth_min(−smooth_max(right, ũₙ + c̃), 0), smooth_max(x, y) = −smooth_min(−x, −y).
-        let (inner, p) = smooth_min_with_partials(-e.right, -(e.un + c), d);
-        let (_, q) = smooth_min_with_partials(inner, 0.0, d);
-        let sr = [
-            0.0,
-            q[0] * p[0],
-            q[0] * p[1],
-            q[0] * (p[1] - p[2] * smoothing) - q[2] * smoothing,
-        ];
-        (sl, sr)
-    } else {
-        let sl = if e.left <= e.un - c {
-            [1.0, 0.0, 0.0, 0.0]
-        } else {
-            [0.0, 0.0, 1.0, -1.0]
-        };
-        let sr = if e.right >= e.un + c {
-            [0.0, 1.0, 0.0, 0.0]
-        } else {
-            [0.0, 0.0, 1.0, 1.0]
-        };
-        (sl, sr)
-    };
-    let chain = |d: [f64; 4]| {
-        sides.map(|(d_un, d_c, d_left, d_right)| {
-            d_left * d[0] + d_right * d[1] + d_un * d[2] + d_c * d[3]
-        })
-    };
-    [chain(d_sl), chain(d_sr)]
+        (l, 0, one_sided(l, -1.0), zero),
+        (r, 1, zero, one_sided(r, 1.0)),
+    ]
+    .map(|(w, k, d_left, d_right)| {
+        let [d_un, d_c] = roe.gradients(gas, w, n, k);
+        [d_left, d_right, d_un, d_c]
+    });
+    partials.map(|d| sides.map(|g| g[0] * d[0] + g[1] * d[1] + g[2] * d[2] + g[3] * d[3]))
 }
 
 /// [∂F/∂U_L, ∂F/∂U_R] of the HLL flux, exact. With D = S_R − S_L:
