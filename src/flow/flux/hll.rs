@@ -184,19 +184,17 @@ pub(super) fn einfeldt_speeds(
 }
 
 /// The gradients [∂S/∂U_L, ∂S/∂U_R] of S_L and of S_R of [`einfeldt_speeds`], by
-/// the chain rule through its minima ([`smooth_min_with_partials`]; with exact
-/// switches the gradient of the estimate chosen) and the Roe averages
+/// the chain rule from their `partials` with respect to (left, right, ũₙ, c̃)
+/// ([`Estimates::speed_partials`]) through the Roe averages `roe`
 /// ([`Roe::gradients`]), ∂(uₙ ∓ c)/∂U of each side by
 /// [`Gas::normal_velocity_gradient`] and [`Gas::sound_speed_gradient`].
 fn einfeldt_speed_gradients(
     gas: &Gas,
-    l: &Prim,
-    r: &Prim,
+    (l, r): (&Prim, &Prim),
     n: &Vec3,
-    smoothing: f64,
+    roe: &Roe,
+    partials: [[f64; 4]; 2],
 ) -> [[Vec5; 2]; 2] {
-    let roe = Roe::new(gas, l, r);
-    let partials = Estimates::new(gas, l, r, n, &roe).speed_partials(smoothing);
     let one_sided = |w: &Prim, sign: f64| {
         gas.normal_velocity_gradient(w, n) + gas.sound_speed_gradient(w) * sign
     };
@@ -220,7 +218,9 @@ fn einfeldt_speed_gradients(
 /// normal-flux Jacobian and ∇S from [`einfeldt_speed_gradients`]; the upwind
 /// cases (exact speeds, S_L ≥ 0 or S_R ≤ 0) are [A_L, 0] and [0, A_R].
 pub fn hll_jacobians(gas: &Gas, l: &Prim, r: &Prim, n: &Vec3, smoothing: f64) -> [Block; 2] {
-    let (s_l, s_r) = einfeldt_speeds(gas, l, r, n, smoothing);
+    let roe = Roe::new(gas, l, r);
+    let estimates = Estimates::new(gas, l, r, n, &roe);
+    let (s_l, s_r) = estimates.speeds(smoothing);
     let (al, ar) = (
         gas.normal_flux_jacobian(l, n),
         gas.normal_flux_jacobian(r, n),
@@ -239,7 +239,8 @@ pub fn hll_jacobians(gas: &Gas, l: &Prim, r: &Prim, n: &Vec3, smoothing: f64) ->
     let inv = 1.0 / (s_r - s_l);
     let f = (fl * s_r - fr * s_l + jump * (s_l * s_r)) * inv;
     let (df_dsl, df_dsr) = ((f - fr + jump * s_r) * inv, (fl + jump * s_l - f) * inv);
-    let [ds_l, ds_r] = einfeldt_speed_gradients(gas, l, r, n, smoothing);
+    let partials = estimates.speed_partials(smoothing);
+    let [ds_l, ds_r] = einfeldt_speed_gradients(gas, (l, r), n, &roe, partials);
     let identity = Block::identity() * (s_l * s_r * inv);
     let speeds = |k: usize| df_dsl * ds_l[k].transpose() + df_dsr * ds_r[k].transpose();
     [
