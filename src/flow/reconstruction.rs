@@ -169,19 +169,33 @@ fn van_albada(dg: f64, dc: f64, eps2: f64) -> f64 {
 /// can exceed the cell value many times over (a 1 Pa cell beside a 177 kPa one).
 #[inline]
 fn positive_face_value(qc: f64, delta: f64) -> f64 {
-    if delta >= 0.0 || qc <= 0.0 {
+    if qc <= 0.0 {
         return qc + delta;
     }
     let m = 0.5 * qc;
-    let y = -delta / m;
+    let y = (-delta / m).max(0.0);
+    if y < 0.1 {
+        // g(y) = y (1 − y⁸/8) to rounding (the next term, 9/128 y¹⁷, is below half
+        // an ulp of g), and m y = −δ: no square roots for the 86 % of the guarded
+        // faces of a converged medium rod that lie here, and exactly q_c + δ where
+        // δ ≥ 0. One branch for both signs of δ, which the faces take in no
+        // predictable order.
+        qc + delta * (1.0 - 0.125 * y.powi(8))
+    } else {
+        qc - m * guard_shape(y)
+    }
+}
+
+/// g(y) = y/(1 + y⁸)^⅛ of [`positive_face_value`], written without overflow for
+/// large y.
+#[inline]
+fn guard_shape(y: f64) -> f64 {
     let root8 = |x: f64| x.sqrt().sqrt().sqrt();
-    // g(y), written without overflow for large y.
-    let g = if y <= 1.0 {
+    if y <= 1.0 {
         y / root8(1.0 + y.powi(8))
     } else {
         1.0 / root8(1.0 + y.powi(-8))
-    };
-    qc - m * g
+    }
 }
 
 /// The Venkatakrishnan limiter's constants: K, the reference length and the
@@ -301,6 +315,25 @@ impl FaceStates<'_> {
 #[cfg(test)]
 mod tests {
     use super::{positive_face_value, van_albada, venkat};
+
+    /// [`super::positive_face_value`] below q_c: q_c − m g(y), m = q_c/2,
+    /// y = −δ/m, with g(y) = y/(1 + y⁸)^⅛ evaluated here by `powf`, to rounding,
+    /// on both sides of the series' end (y = 0.1) and of the branch at y = 1.
+    #[test]
+    fn positive_face_value_is_the_closed_form_to_rounding() {
+        let qc = 3.7e4;
+        let m = 0.5 * qc;
+        let exact = |y: f64| qc - m * y * (1.0 + y.powi(8)).powf(-0.125);
+        let sweep = (0..=2000).map(|i| 1.2 * 10f64.powf(-12.0 + 12.0 * i as f64 / 2000.0));
+        let ends = [0.1f64, 1.0].map(|y0| [y0 * (1.0 - 1e-15), y0, y0 * (1.0 + 1e-15)]);
+        for y in sweep.chain(ends.into_iter().flatten()) {
+            let (f, e) = (positive_face_value(qc, -m * y), exact(y));
+            assert!(
+                (f - e).abs() <= 4.0 * f64::EPSILON * qc,
+                "y {y}: {f} against {e}"
+            );
+        }
+    }
 
     /// [`super::positive_face_value`]: unchanged for δ ≥ 0, at least q_c/2 and
     /// non-decreasing in δ for any δ < 0 (down to −10³⁰⁰ q_c, with no rounding to 0
