@@ -90,6 +90,9 @@ pub struct FlowSpec {
     pub newton_krylov_tol: f64,
     /// GMRES restarts of a Newton step whose cycle ends above its tolerance.
     pub newton_krylov_restarts: usize,
+    /// The most Newton steps one preconditioner factorisation serves at a constant
+    /// CFL (default [`Numerics::default_newton_preconditioner_lag`]; 1: every step).
+    pub newton_preconditioner_lag: Option<usize>,
     /// `time_scheme = "newton"`: Newton takes over from LU-SGS once the second-order
     /// residual has fallen to this fraction of its peak (1: at once).
     pub newton_switch: f64,
@@ -161,6 +164,7 @@ impl Default for FlowSpec {
             newton_krylov_dim: n.newton_krylov_dim,
             newton_krylov_tol: n.newton_krylov_tol,
             newton_krylov_restarts: n.newton_krylov_restarts,
+            newton_preconditioner_lag: None,
             newton_switch: n.newton_switch,
             newton_switch_drop: n.newton_switch_drop,
             startup_iterations: None,
@@ -224,6 +228,9 @@ impl FlowSpec {
             newton_krylov_dim: self.newton_krylov_dim,
             newton_krylov_tol: self.newton_krylov_tol,
             newton_krylov_restarts: self.newton_krylov_restarts,
+            newton_preconditioner_lag: self
+                .newton_preconditioner_lag
+                .unwrap_or(base.newton_preconditioner_lag),
             newton_switch: self.newton_switch,
             newton_switch_drop: self.newton_switch_drop,
             newton_second_order: false,
@@ -327,6 +334,10 @@ pub(super) fn validate_flow(f: &FlowSpec) -> Result<(), (String, String)> {
         ("sgs_sweeps", f.sgs_sweeps),
         ("krylov_dim", f.krylov_dim),
         ("newton_krylov_dim", f.newton_krylov_dim),
+        (
+            "newton_preconditioner_lag",
+            f.newton_preconditioner_lag.unwrap_or(1),
+        ),
         ("sectional_bins", f.sectional_bins),
     ] {
         if v == 0 {

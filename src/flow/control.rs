@@ -248,6 +248,11 @@ const SER_MAX_FACTOR: f64 = 4.0;
 /// on the rod end at ≤ 0.3.
 const LINEAR_FAILURE: f64 = 0.9;
 
+/// A linear solve that ended at the relative residual `linear` succeeded.
+pub fn linear_solve_succeeded(linear: f64) -> bool {
+    linear <= LINEAR_FAILURE
+}
+
 impl Cfl {
     pub fn new(start: f64, cap: f64, ser: bool) -> Self {
         Self {
@@ -294,7 +299,7 @@ impl Cfl {
     /// The CFL of the next iteration after one with residual norm `norm` whose
     /// linear solve (if any) reached the relative residual `linear`.
     pub fn update(&mut self, num: &Numerics, norm: f64, linear: Option<f64>) {
-        let failed = linear.is_some_and(|l| l.is_nan() || l > LINEAR_FAILURE);
+        let failed = linear.is_some_and(|l| !linear_solve_succeeded(l));
         self.cfl = if self.ser && failed {
             (0.5 * self.cfl).clamp(num.cfl_max.min(self.cap), self.cap)
         } else if self.ser {

@@ -11,6 +11,7 @@
 //! hands the iteration to Newton only once LU-SGS has carried the second-order
 //! transient down ([`super::control::Handover`]).
 
+use super::control::linear_solve_succeeded;
 use super::gas::Cons;
 use super::gmres::{Krylov, NewtonSystem};
 use super::ilu::BlockIlu;
@@ -37,6 +38,8 @@ pub struct NewtonStepper {
     forcing: Forcing,
     /// The relative residual of the last linear solve.
     linear_residual: Option<f64>,
+    /// The CFL of the factorisation held in `jac`, and the steps it has served.
+    factored: Option<(f64, usize)>,
 }
 
 /// The Eisenstat–Walker forcing term, the relative tolerance of each linear solve
@@ -108,15 +111,13 @@ impl NewtonStepper {
             krylov: Krylov::new(mesh, krylov_dim),
             forcing: Forcing::new(),
             linear_residual: None,
+            factored: None,
         }
     }
-}
 
-impl Stepper for NewtonStepper {
-    fn step(&mut self, cx: &StepContext, u: &mut [Cons], ws: &mut Workspace) -> Option<usize> {
-        let lam = &ws.face_lambda;
-        local_diagonal(cx.mesh, lam, cx.cfl, 0.0, &mut self.time_diag);
-        local_diagonal(cx.mesh, lam, cx.cfl, 0.5, &mut self.weight);
+    /// Assembles the first-order Jacobian at `u` with the time term of this step
+    /// and factorises it; false at a singular pivot.
+    fn factorise(&mut self, cx: &StepContext, u: &[Cons], ws: &Workspace) -> bool {
         let o = cx.opt;
         let kappa = o.viscous.map(|_| {
             diffusion_coefficients(cx.mesh, cx.disc, &ws.prim, &ws.viscous, &mut self.kappa);
@@ -136,10 +137,25 @@ impl Stepper for NewtonStepper {
             &self.time_diag,
             kappa,
         );
-        if !self.ilu.factor(&mut self.jac) {
+        self.factored = Some((cx.cfl, 1));
+        self.ilu.factor(&mut self.jac)
+    }
+}
+
+impl Stepper for NewtonStepper {
+    fn step(&mut self, cx: &StepContext, u: &mut [Cons], ws: &mut Workspace) -> Option<usize> {
+        let lam = &ws.face_lambda;
+        local_diagonal(cx.mesh, lam, cx.cfl, 0.0, &mut self.time_diag);
+        local_diagonal(cx.mesh, lam, cx.cfl, 0.5, &mut self.weight);
+        let lag = cx.num.newton_preconditioner_lag;
+        if reuses(self.factored, cx.cfl, lag, self.linear_residual) {
+            self.factored = self.factored.map(|(cfl, age)| (cfl, age + 1));
+        } else if !self.factorise(cx, u, ws) {
             // A singular pivot: no step this time (the CFL controller cuts back).
+            self.factored = None;
             return Some(0);
         }
+        let o = cx.opt;
         // The matrix-free products run in `ws`, so they see the same ν̃ and (frozen)
         // limiter as R(U); its residual is kept.
         self.rhs.copy_from_slice(&ws.residual);
@@ -185,9 +201,38 @@ impl Stepper for NewtonStepper {
     }
 }
 
+/// Whether the factorisation `factored` (its CFL and the steps it has served) serves
+/// a step at `cfl` after a solve that ended at `last`: while the CFL has stayed
+/// where it was made (in practice the cap), that solve succeeded, and it has served
+/// fewer than `lag` steps.
+fn reuses(factored: Option<(f64, usize)>, cfl: f64, lag: usize, last: Option<f64>) -> bool {
+    factored.is_some_and(|(made_at, age)| {
+        made_at == cfl && age < lag && last.is_some_and(linear_solve_succeeded)
+    })
+}
+
 #[cfg(test)]
 mod tests {
-    use super::Forcing;
+    use super::{reuses, Forcing};
+
+    #[test]
+    fn the_preconditioner_serves_only_at_its_own_cfl_after_a_good_solve() {
+        let made = Some((1e6, 1));
+        assert!(reuses(made, 1e6, 100, Some(0.4)));
+        assert!(!reuses(None, 1e6, 100, Some(0.4)), "nothing factorised yet");
+        assert!(!reuses(made, 5e5, 100, Some(0.4)), "the CFL moved");
+        assert!(!reuses(made, 1e6, 100, Some(0.95)), "the last solve failed");
+        assert!(
+            !reuses(made, 1e6, 100, Some(f64::NAN)),
+            "the last solve broke down"
+        );
+        assert!(!reuses(made, 1e6, 1, Some(0.4)), "lag 1: every step");
+        assert!(reuses(Some((1e6, 99)), 1e6, 100, Some(0.4)));
+        assert!(
+            !reuses(Some((1e6, 100)), 1e6, 100, Some(0.4)),
+            "served its lag"
+        );
+    }
 
     #[test]
     fn forcing_follows_eisenstat_walker_choice_2_within_its_bounds() {

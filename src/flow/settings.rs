@@ -120,6 +120,10 @@ pub struct Numerics {
     /// Restarts of GMRES(`newton_krylov_dim`) while a cycle ends above the forcing
     /// tolerance (0: one cycle).
     pub newton_krylov_restarts: usize,
+    /// The most Newton steps one factorisation of the preconditioner serves: it is
+    /// kept while the CFL stays where it was factorised (at the cap) and each linear
+    /// solve succeeds (1: factorise at every step).
+    pub newton_preconditioner_lag: usize,
     /// Newton takes over from the LU-SGS start-up once the second-order residual has
     /// fallen to this fraction of its peak (1: at the start of the second-order phase).
     pub newton_switch: f64,
@@ -241,6 +245,25 @@ impl Numerics {
     /// gain nothing from a wider one.
     pub const MAX_RELATIVE_UPDATE: f64 = 0.2;
 
+    /// The most Newton steps one preconditioner factorisation serves when the case
+    /// gives none (`newton_preconditioner_lag`): 100 for Newton with Rusanov or HLL
+    /// (in effect, while the CFL stays at one value and the solves succeed), 1
+    /// otherwise. At the CFL cap the time term is 10⁻⁶ of the flux Jacobian's
+    /// diagonal, and the first-order Jacobian of the state a step earlier
+    /// preconditions as well as the current one. Medium rod, to 1e-8, lag 1 / 3 /
+    /// 100: HLL 210 / 209 / 209 Krylov steps with 10 of its 20 factorisations
+    /// saved, Rusanov 210 each with 3 of 13, the same iterations; fine rod,
+    /// Rusanov, 100: 80 iterations and 579 steps against 81 and 561, 18 of 46
+    /// saved. HLLC and AUSM+-up took more iterations on the coarse rod (96 against
+    /// 91, 99 against 86), SLAU2 the same 77, so they keep 1 (docs/flow.md,
+    /// *Reusing the preconditioner at the CFL cap*).
+    pub fn default_newton_preconditioner_lag(flux: FluxScheme, scheme: TimeScheme) -> usize {
+        match (scheme, flux) {
+            (TimeScheme::Newton, FluxScheme::Rusanov | FluxScheme::Hll) => 100,
+            _ => 1,
+        }
+    }
+
     /// The largest relative change of ρ and p per cell and iteration when the case
     /// gives none (`max_relative_update`): 0.5 for Newton with Rusanov, 0.2
     /// otherwise. On the fine rod the 0.2 limit clipped the Newton update in
@@ -281,8 +304,8 @@ impl Numerics {
     }
 
     /// The defaults of the Euler model for a flux and time scheme: [`Default`] with
-    /// the limiter, the CFL growth, the per-cell update limit and the
-    /// preconditioner blend of that pair (the wave-speed smoothing, by flux for
+    /// the limiter, the CFL growth, the per-cell update limit, the preconditioner
+    /// blend and its lag of that pair (the wave-speed smoothing, by flux for
     /// every model, is [`crate::case::FlowSpec::wave_speed_smoothing`]'s).
     pub fn euler_defaults(flux: FluxScheme, scheme: TimeScheme) -> Self {
         Self {
@@ -290,6 +313,7 @@ impl Numerics {
             limiter: Self::default_limiter(flux, scheme),
             cfl_growth: Self::default_cfl_growth(flux, scheme),
             max_relative_update: Self::default_max_relative_update(flux, scheme),
+            newton_preconditioner_lag: Self::default_newton_preconditioner_lag(flux, scheme),
             ..Self::default()
         }
     }
@@ -339,6 +363,7 @@ impl Default for Numerics {
             newton_krylov_dim: 30,
             newton_krylov_tol: 1e-3,
             newton_krylov_restarts: 0,
+            newton_preconditioner_lag: 1,
             newton_switch: 0.02,
             newton_switch_drop: 0.0,
             newton_second_order: false,
