@@ -116,7 +116,7 @@ impl NewtonStepper {
     }
 
     /// Assembles the first-order Jacobian at `u` with the time term of this step
-    /// and factorises it; false at a singular pivot.
+    /// and factorises it; false at a singular pivot (nothing is then held for reuse).
     fn factorise(&mut self, cx: &StepContext, u: &[Cons], ws: &Workspace) -> bool {
         let o = cx.opt;
         let kappa = o.viscous.map(|_| {
@@ -137,8 +137,9 @@ impl NewtonStepper {
             &self.time_diag,
             kappa,
         );
-        self.factored = Some((cx.cfl, 1));
-        self.ilu.factor(&mut self.jac)
+        let factored = self.ilu.factor(&mut self.jac);
+        self.factored = factored.then_some((cx.cfl, 1));
+        factored
     }
 }
 
@@ -152,7 +153,6 @@ impl Stepper for NewtonStepper {
             self.factored = self.factored.map(|(cfl, age)| (cfl, age + 1));
         } else if !self.factorise(cx, u, ws) {
             // A singular pivot: no step this time (the CFL controller cuts back).
-            self.factored = None;
             return Some(0);
         }
         let o = cx.opt;
