@@ -19,12 +19,12 @@ use criterion::{criterion_group, criterion_main, Criterion, SamplingMode};
 use aerorod::case::{Case, MeshPreset};
 use aerorod::flow::gmres::{Krylov, NewtonSystem};
 use aerorod::flow::ilu::BlockIlu;
-use aerorod::flow::jacobian::BlockMatrix;
+use aerorod::flow::jacobian::{BlockMatrix, JacobianForm};
 use aerorod::flow::lusgs::lusgs;
 use aerorod::flow::stepper::local_diagonal;
 use aerorod::flow::sweep_order::SweepOrder;
 use aerorod::flow::{residual, Cons, Discretization, FlowState, Gas, ResidualOptions, Workspace};
-use aerorod::flow::{FlowModel, FluxConstants, FluxScheme, LimiterKind, Numerics};
+use aerorod::flow::{FlowModel, FluxConstants, FluxScheme, LimiterKind, Numerics, TimeScheme};
 use aerorod::mesh::{rod_fluid_mesh, FluidMesh};
 use aerorod::problem::flow::flow_settings;
 use aerorod::problem::patches::PatchTable;
@@ -182,6 +182,12 @@ fn newton_parts(
     let (time_diag, weight) = (lam_sum(0.0), lam_sum(0.5));
     let scale = [1.0, 1787.0, 1787.0, 1787.0, 2.1e6];
     let mut jac = BlockMatrix::new(mesh, d);
+    // The preconditioner's form of the flux's Newton defaults.
+    let num = Numerics::euler_defaults(p.opt.flux, TimeScheme::Newton);
+    let form = JacobianForm {
+        rusanov_share: num.preconditioner_blend,
+        dissipation: num.preconditioner_dissipation,
+    };
     let assemble = |jac: &mut BlockMatrix| {
         let o = &p.opt;
         jac.assemble(
@@ -189,7 +195,7 @@ fn newton_parts(
             d,
             &p.gas,
             o.flux,
-            0.0,
+            form,
             &o.inf,
             o.flux_constants,
             &scale,

@@ -65,6 +65,9 @@ pub struct FlowSpec {
     /// into the preconditioner's (default [`Numerics::default_preconditioner_blend`]:
     /// ½ for `slau2`, 0 otherwise).
     pub preconditioner_blend: Option<f64>,
+    /// Newton: the fraction (0, 1] of the first-order Jacobian's upwind part kept in
+    /// the preconditioner (default [`Numerics::default_preconditioner_dissipation`]).
+    pub preconditioner_dissipation: Option<f64>,
     /// `hllc` and `ausm+up`: the form of the pressure sensor of their anti-diffusion
     /// control, `min` (default) or `smooth` (differentiable), and the share
     /// s ∈ [0, 1) of HLL in their flux away from shocks (default 0: HLL only at
@@ -154,6 +157,7 @@ impl Default for FlowSpec {
             limiter_freeze: None,
             limiter_freeze_drop: n.limiter_freeze_drop,
             preconditioner_blend: None,
+            preconditioner_dissipation: None,
             shock_sensor: n.anti_diffusion.sensor,
             hll_share: n.anti_diffusion.hll_share,
             wave_speed_smoothing: None,
@@ -214,6 +218,9 @@ impl FlowSpec {
             preconditioner_blend: self
                 .preconditioner_blend
                 .unwrap_or(base.preconditioner_blend),
+            preconditioner_dissipation: self
+                .preconditioner_dissipation
+                .unwrap_or(base.preconditioner_dissipation),
             time_scheme: self.time_scheme,
             cfl_start: self.cfl_start,
             cfl_growth: self.cfl_growth.unwrap_or(base.cfl_growth),
@@ -277,6 +284,15 @@ pub(super) fn validate_flow(f: &FlowSpec) -> Result<(), (String, String)> {
         return bad(
             "preconditioner_blend",
             format!("must lie in [0, 1] (got {b})"),
+        );
+    }
+    if let Some(d) = f
+        .preconditioner_dissipation
+        .filter(|d| !(*d > 0.0 && *d <= 1.0))
+    {
+        return bad(
+            "preconditioner_dissipation",
+            format!("must lie in (0, 1] (got {d})"),
         );
     }
     if !(0.0..1.0).contains(&f.hll_share) {

@@ -276,6 +276,7 @@ fn summary(
             "limiter_k": n.limiter_k,
             "limiter": n.limiter.name(),
             "preconditioner_blend": n.preconditioner_blend,
+            "preconditioner_dissipation": n.preconditioner_dissipation,
             "shock_sensor": n.anti_diffusion.sensor.name(),
             "hll_share": n.anti_diffusion.hll_share,
             "wave_speed_smoothing": n.wave_speed_smoothing,

@@ -111,9 +111,8 @@ impl BlockMatrix {
         self.diag.len()
     }
 
-    /// Assembles V/Δt + ∂R₁/∂U at `u` for `flux`, its internal faces' blocks blended
-    /// with Rusanov's by the fraction `rusanov_share` (0: the flux's own; see
-    /// [`super::Numerics::preconditioner_blend`]): `time_diag[i]` = V_i/Δt_i,
+    /// Assembles V/Δt + ∂R₁/∂U at `u` for `flux`, its internal faces' blocks of the
+    /// `form` [`JacobianForm`]: `time_diag[i]` = V_i/Δt_i,
     /// `omega` the faces' shock sensor (held fixed: the anti-diffusion control). With
     /// `viscous_kappa` (per face, viscous models) it adds the thin-layer diffusion
     /// approximation of the viscous flux Jacobian, F_v,f ≈ −κ_f D (U_j − U_i) out of
@@ -127,7 +126,7 @@ impl BlockMatrix {
         d: &Discretization,
         gas: &Gas,
         flux: FluxScheme,
-        rusanov_share: f64,
+        form: JacobianForm,
         inf: &Prim,
         consts: FluxConstants,
         scale: &[f64; 5],
@@ -141,7 +140,7 @@ impl BlockMatrix {
         let face = FaceFlux {
             gas,
             flux,
-            rusanov_share,
+            form,
             inf,
             consts,
             scale,
@@ -208,12 +207,31 @@ impl BlockMatrix {
     }
 }
 
+/// How an internal face's blocks of the preconditioner's Jacobian are formed from
+/// the flux's first-order ones ([`super::Numerics::preconditioner_blend`] and
+/// [`super::Numerics::preconditioner_dissipation`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JacobianForm {
+    /// The fraction s of Rusanov's blocks: (1 − s) J + s J_Rusanov (0: the flux's own).
+    pub rusanov_share: f64,
+    /// The fraction d of the upwind part kept: J_c + d (J − J_c), J_c = ½ A_n the
+    /// central flux's Jacobian of that side (1: the first-order Jacobian itself).
+    pub dissipation: f64,
+}
+
+impl JacobianForm {
+    /// The flux's own first-order Jacobian.
+    pub const OWN: Self = Self {
+        rusanov_share: 0.0,
+        dissipation: 1.0,
+    };
+}
+
 /// The face flux and the differences of it.
 struct FaceFlux<'a> {
     gas: &'a Gas,
     flux: FluxScheme,
-    /// The fraction of Rusanov's blocks in an internal face's (0 … 1).
-    rusanov_share: f64,
+    form: JacobianForm,
     inf: &'a Prim,
     consts: FluxConstants,
     scale: &'a [f64; 5],
@@ -236,26 +254,45 @@ impl FaceFlux<'_> {
         m
     }
 
-    /// [∂F̂/∂U_L, ∂F̂/∂U_R] of an internal face: exact for Rusanov and HLL
-    /// ([`FluxScheme::exact_jacobians`]), else by differences (each side's primitive
-    /// state and the unperturbed flux computed once), blended with Rusanov's as
-    /// (1 − s) J + s J_Rusanov, s = `rusanov_share`.
+    /// [∂F̂/∂U_L, ∂F̂/∂U_R] of an internal face in the [`JacobianForm`] of `self`.
     fn internal(&self, ul: &Cons, ur: &Cons, n: &crate::Vec3, omega: f64) -> [Block; 2] {
         let (l, r) = (self.gas.to_prim(ul), self.gas.to_prim(ur));
-        let rusanov = || super::flux::rusanov_jacobians(self.gas, &l, &r, n);
-        let s = self.rusanov_share;
+        let upwind = self.blended(ul, ur, (&l, &r), n, omega);
+        let d = self.form.dissipation;
+        if d == 1.0 {
+            return upwind;
+        }
+        let central = |w: &Prim| self.gas.normal_flux_jacobian(w, n) * 0.5;
+        let (cl, cr) = (central(&l), central(&r));
+        [cl + (upwind[0] - cl) * d, cr + (upwind[1] - cr) * d]
+    }
+
+    /// The flux's first-order face blocks: exact for Rusanov and HLL
+    /// ([`FluxScheme::exact_jacobians`]), else by differences (each side's primitive
+    /// state and the unperturbed flux computed once), blended with Rusanov's as
+    /// (1 − s) J + s J_Rusanov, s = the form's `rusanov_share`.
+    fn blended(
+        &self,
+        ul: &Cons,
+        ur: &Cons,
+        (l, r): (&Prim, &Prim),
+        n: &crate::Vec3,
+        omega: f64,
+    ) -> [Block; 2] {
+        let rusanov = || super::flux::rusanov_jacobians(self.gas, l, r, n);
+        let s = self.form.rusanov_share;
         if self.flux == FluxScheme::Rusanov || s == 1.0 {
             return rusanov();
         }
         let own = self
             .flux
-            .exact_jacobians(self.gas, (&l, &r), n, self.consts)
+            .exact_jacobians(self.gas, (l, r), n, self.consts)
             .unwrap_or_else(|| {
                 let f = |a: &Prim, b: &Prim| self.flux.flux(self.gas, a, b, n, self.consts, omega);
-                let f0 = Vec5::from(f(&l, &r));
+                let f0 = Vec5::from(f(l, r));
                 [
-                    self.columns(ul, f0, |x| f(&self.gas.to_prim(x), &r)),
-                    self.columns(ur, f0, |x| f(&l, &self.gas.to_prim(x))),
+                    self.columns(ul, f0, |x| f(&self.gas.to_prim(x), r)),
+                    self.columns(ur, f0, |x| f(l, &self.gas.to_prim(x))),
                 ]
             });
         if s == 0.0 {
@@ -279,5 +316,96 @@ impl FaceFlux<'_> {
             self.flux.flux(self.gas, &w, &ghost, n, self.consts, omega)
         };
         self.columns(u, Vec5::from(flux_through(u)), flux_through)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Vec3;
+
+    fn prim(rho: f64, u: [f64; 3], p: f64) -> Prim {
+        Prim {
+            rho,
+            vel: Vec3::new(u[0], u[1], u[2]),
+            p,
+        }
+    }
+
+    /// A face's blocks with the upwind part scaled by d are the Jacobians of the
+    /// Rusanov flux with its dissipation scaled by d, ½ (F_L + F_R) − ½ d λ (U_R −
+    /// U_L): against central differences of that flux (steps 10⁻⁶ of each side's
+    /// conservative scale, so truncation ≈ 10⁻¹² of the flux's size), on a subsonic
+    /// and a supersonic face with λ from either side; d = 1 is Rusanov's own.
+    #[test]
+    fn scaled_dissipation_is_the_jacobian_of_the_scaled_flux() {
+        let gas = Gas::new(1.4, 287.05);
+        let n = Vec3::new(0.48, -0.6, 0.64);
+        let faces = [
+            (
+                prim(1.2, [100.0, 20.0, -5.0], 1.0e5),
+                prim(1.1, [90.0, 30.0, 10.0], 0.9e5),
+            ),
+            (
+                prim(0.3, [1500.0, -200.0, 50.0], 2.0e4),
+                prim(2.5, [300.0, 100.0, -80.0], 6.0e5),
+            ),
+        ];
+        let (inf, scale) = (faces[0].0, [1.0; 5]);
+        let consts = FluxConstants {
+            mach_inf: 5.0,
+            wave_speed_smoothing: 0.0,
+        };
+        for d in [1.0, 0.75, 0.4] {
+            let face = FaceFlux {
+                gas: &gas,
+                flux: FluxScheme::Rusanov,
+                form: JacobianForm {
+                    rusanov_share: 0.0,
+                    dissipation: d,
+                },
+                inf: &inf,
+                consts,
+                scale: &scale,
+            };
+            let flux = |l: &Prim, r: &Prim| {
+                let lam = gas.max_wave_speed(l, &n).max(gas.max_wave_speed(r, &n));
+                let (fl, fr) = (gas.normal_flux(l, &n), gas.normal_flux(r, &n));
+                let (ul, ur) = (gas.to_cons(l), gas.to_cons(r));
+                Vec5::from_fn(|k, _| 0.5 * (fl[k] + fr[k]) - 0.5 * d * lam * (ur[k] - ul[k]))
+            };
+            for (l, r) in faces.iter().flat_map(|&(a, b)| [(a, b), (b, a)]) {
+                let (ul, ur) = (gas.to_cons(&l), gas.to_cons(&r));
+                let blocks = face.internal(&ul, &ur, &n, 1.0);
+                let size = flux(&l, &r).abs().max() + flux(&r, &l).abs().max();
+                for (side, jac) in blocks.iter().enumerate() {
+                    let u0 = if side == 0 { ul } else { ur };
+                    for j in 0..5 {
+                        let h = 1e-6
+                            * if j == 0 || j == 4 {
+                                u0[j]
+                            } else {
+                                400.0 * u0[0]
+                            };
+                        let at = |dh: f64| {
+                            let mut u = u0;
+                            u[j] += dh;
+                            let w = gas.to_prim(&u);
+                            if side == 0 {
+                                flux(&w, &r)
+                            } else {
+                                flux(&l, &w)
+                            }
+                        };
+                        let change = (at(h) - at(-h)) * 0.5;
+                        let err = (jac.column(j) * h - change).abs().max();
+                        assert!(
+                            err <= 1e-11 * size,
+                            "d {d}, side {side}, column {j}: {err:e}"
+                        );
+                    }
+                }
+            }
+        }
     }
 }

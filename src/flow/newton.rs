@@ -15,7 +15,7 @@ use super::control::linear_solve_succeeded;
 use super::gas::Cons;
 use super::gmres::{Krylov, NewtonSystem};
 use super::ilu::BlockIlu;
-use super::jacobian::BlockMatrix;
+use super::jacobian::{BlockMatrix, JacobianForm};
 use super::residual::Workspace;
 use super::stepper::{apply_update, local_diagonal, StepContext, Stepper};
 use super::viscous::diffusion_coefficients;
@@ -128,7 +128,10 @@ impl NewtonStepper {
             cx.disc,
             cx.gas,
             o.flux,
-            cx.num.preconditioner_blend,
+            JacobianForm {
+                rusanov_share: cx.num.preconditioner_blend,
+                dissipation: cx.num.preconditioner_dissipation,
+            },
             &o.inf,
             o.flux_constants,
             &cx.u_scale,

@@ -107,6 +107,11 @@ pub struct Numerics {
     /// preconditioner's Jacobian of a non-Rusanov flux (0: the flux's own, 1:
     /// Rusanov's); see [`Self::default_preconditioner_blend`].
     pub preconditioner_blend: f64,
+    /// Newton: the fraction of the first-order Jacobian's upwind part (its
+    /// difference from the central flux's ½ A_n) kept in the preconditioner's
+    /// internal-face blocks (1: all of it); see
+    /// [`Self::default_preconditioner_dissipation`].
+    pub preconditioner_dissipation: f64,
     /// Symmetric Gauss–Seidel sweeps per implicit step.
     pub sgs_sweeps: usize,
     /// GMRES: Krylov dimension and relative linear tolerance.
@@ -303,13 +308,30 @@ impl Numerics {
         }
     }
 
+    /// The share of the upwind part of the first-order Jacobian kept in the
+    /// preconditioner when the case gives none (`preconditioner_dissipation`): ¾ for
+    /// Newton with Rusanov, 1 otherwise. The second-order residual's dissipation acts
+    /// on reconstructed jumps, which are small for smooth modes, so its Jacobian lies
+    /// nearer the central one than the first-order Jacobian does. Krylov steps to the
+    /// stop with 1 / ¾ / 0.6, Rusanov: coarse rod (1e-10) 162 / 152 / 143, medium
+    /// (1e-8) 210 / 185 / 193, the same iterations and C_D; HLL, already less
+    /// dissipative, took 254 with ¾ and 212 with 0.9 against 209 on the medium rod
+    /// (docs/flow.md, *Less dissipation in the preconditioner*).
+    pub fn default_preconditioner_dissipation(flux: FluxScheme, scheme: TimeScheme) -> f64 {
+        match (scheme, flux) {
+            (TimeScheme::Newton, FluxScheme::Rusanov) => 0.75,
+            _ => 1.0,
+        }
+    }
+
     /// The defaults of the Euler model for a flux and time scheme: [`Default`] with
     /// the limiter, the CFL growth, the per-cell update limit, the preconditioner
-    /// blend and its lag of that pair (the wave-speed smoothing, by flux for
+    /// blend, its dissipation and its lag of that pair (the wave-speed smoothing, by flux for
     /// every model, is [`crate::case::FlowSpec::wave_speed_smoothing`]'s).
     pub fn euler_defaults(flux: FluxScheme, scheme: TimeScheme) -> Self {
         Self {
             preconditioner_blend: Self::default_preconditioner_blend(flux, scheme),
+            preconditioner_dissipation: Self::default_preconditioner_dissipation(flux, scheme),
             limiter: Self::default_limiter(flux, scheme),
             cfl_growth: Self::default_cfl_growth(flux, scheme),
             max_relative_update: Self::default_max_relative_update(flux, scheme),
@@ -356,6 +378,7 @@ impl Default for Numerics {
             cfl_max: 50.0,
             cfl_explicit: 1.0,
             preconditioner_blend: 0.0,
+            preconditioner_dissipation: 1.0,
             sgs_sweeps: 1,
             krylov_dim: 10,
             krylov_tol: 0.05,
