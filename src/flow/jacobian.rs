@@ -9,7 +9,9 @@
 //! differences in the conservative variables with steps h_k = 10⁻⁷ (|U_k| + 10⁻² s_k),
 //! s the free-stream scales: truncation and round-off errors ≈ 10⁻⁷ relative, ample
 //! for a preconditioner (the Newton matrix-vector products use the full residual).
-//! Stored in compressed rows with sorted columns for the block ILU(0) of [`super::ilu`],
+//! The internal faces' blocks may be blended with Rusanov's and keep only part of
+//! their upwind dissipation ([`JacobianForm`]), which brings them nearer the
+//! second-order Jacobian. Stored in compressed rows with sorted columns for the block ILU(0) of [`super::ilu`],
 //! in single precision (mixed-precision preconditioning: the blocks are computed
 //! and factorised in double precision, stored in single, which halves the memory
 //! traffic of every preconditioner application; its relative rounding of 6·10⁻⁸ is
