@@ -183,11 +183,7 @@ fn newton_parts(
     let scale = [1.0, 1787.0, 1787.0, 1787.0, 2.1e6];
     let mut jac = BlockMatrix::new(mesh, d);
     // The preconditioner's form of the flux's Newton defaults.
-    let num = Numerics::euler_defaults(p.opt.flux, TimeScheme::Newton);
-    let form = JacobianForm {
-        rusanov_share: num.preconditioner_blend,
-        dissipation: num.preconditioner_dissipation,
-    };
+    let form = JacobianForm::of(&Numerics::euler_defaults(p.opt.flux, TimeScheme::Newton));
     let assemble = |jac: &mut BlockMatrix| {
         let o = &p.opt;
         jac.assemble(

@@ -11,8 +11,8 @@
 //! for a preconditioner (the Newton matrix-vector products use the full residual).
 //! The internal faces' blocks may be blended with Rusanov's and keep only part of
 //! their upwind dissipation ([`JacobianForm`]), which brings them nearer the
-//! second-order Jacobian. Stored in compressed rows with sorted columns for the block ILU(0) of [`super::ilu`],
-//! in single precision (mixed-precision preconditioning: the blocks are computed
+//! second-order Jacobian. Stored in compressed rows with sorted columns for the
+//! block ILU(0) of [`super::ilu`], in single precision (mixed-precision preconditioning: the blocks are computed
 //! and factorised in double precision, stored in single, which halves the memory
 //! traffic of every preconditioner application; its relative rounding of 6·10⁻⁸ is
 //! far below the 10⁻⁷ of the differences and changes no convergence history).
@@ -222,11 +222,13 @@ pub struct JacobianForm {
 }
 
 impl JacobianForm {
-    /// The flux's own first-order Jacobian.
-    pub const OWN: Self = Self {
-        rusanov_share: 0.0,
-        dissipation: 1.0,
-    };
+    /// The form of the settings `num`.
+    pub fn of(num: &super::Numerics) -> Self {
+        Self {
+            rusanov_share: num.preconditioner_blend,
+            dissipation: num.preconditioner_dissipation,
+        }
+    }
 }
 
 /// The face flux and the differences of it.

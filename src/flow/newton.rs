@@ -128,10 +128,7 @@ impl NewtonStepper {
             cx.disc,
             cx.gas,
             o.flux,
-            JacobianForm {
-                rusanov_share: cx.num.preconditioner_blend,
-                dissipation: cx.num.preconditioner_dissipation,
-            },
+            JacobianForm::of(cx.num),
             &o.inf,
             o.flux_constants,
             &cx.u_scale,

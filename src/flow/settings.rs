@@ -326,8 +326,8 @@ impl Numerics {
 
     /// The defaults of the Euler model for a flux and time scheme: [`Default`] with
     /// the limiter, the CFL growth, the per-cell update limit, the preconditioner
-    /// blend, its dissipation and its lag of that pair (the wave-speed smoothing, by flux for
-    /// every model, is [`crate::case::FlowSpec::wave_speed_smoothing`]'s).
+    /// blend, its dissipation and its lag of that pair (the wave-speed smoothing, by
+    /// flux for every model, is [`crate::case::FlowSpec::wave_speed_smoothing`]'s).
     pub fn euler_defaults(flux: FluxScheme, scheme: TimeScheme) -> Self {
         Self {
             preconditioner_blend: Self::default_preconditioner_blend(flux, scheme),
