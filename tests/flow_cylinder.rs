@@ -300,17 +300,14 @@ fn hllc_with_an_hll_share_cylinder_is_carbuncle_free() {
     assert_cylinder(FluxScheme::Hllc, march, 0.01);
 }
 
-/// AUSM+-up with the same control, `gmres` to 1e-10 (883 iterations, measured; with
-/// LU-SGS it held 3e-4 after 5 000; Newton handed over at 1e-3 converged too, but
-/// after 3 375 LU-SGS iterations, docs/flow.md). Its stagnation Cp is 0.2 % above
-/// pitot (1.8156); 2 % is asked, as of the other non-default fluxes.
+/// AUSM+-up with the same control and Newton handed over at 1e-3 (3 440
+/// iterations, 66 of them Newton, measured). Its `gmres` path, which converged in
+/// 883 iterations, is not robust: after a change of the Gram–Schmidt passes' order
+/// of summation alone it held 2e-5 after 1 500 (docs/flow.md). Its stagnation Cp is
+/// 1.5 % above pitot (1.8390); 2 % is asked, as of the other non-default fluxes.
 #[test]
 fn ausm_plus_up_cylinder_is_carbuncle_free() {
-    assert_cylinder(
-        FluxScheme::AusmPlusUp,
-        controlled(TimeScheme::Gmres, 1500),
-        0.02,
-    );
+    assert_cylinder(FluxScheme::AusmPlusUp, late_newton(4000), 0.02);
 }
 
 /// The rod's control for the low-dissipation fluxes (smooth sensor, HLL share

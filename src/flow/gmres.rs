@@ -72,6 +72,11 @@ impl NewtonSystem<'_> {
         std::array::from_fn(|k| w / (self.scale[k] * self.scale[k]))
     }
 
+    /// The weights of [`Self::weights`] of `cells`, five per cell in a row.
+    fn weights_of(&self, cells: std::ops::Range<usize>) -> Vec<f64> {
+        cells.flat_map(|i| self.weights(i)).collect()
+    }
+
     /// ⟨a, b⟩ weighted per cell by 1/D_i² and per component by 1/s_k².
     fn dot<T: Copy + Into<f64> + Send + Sync>(&self, a: &[Cons], b: &[[T; 5]]) -> f64 {
         super::reduction::sum(a.len(), |i| {
@@ -231,42 +236,46 @@ impl Krylov {
             y[i] = if h[i][i] != 0.0 { t / h[i][i] } else { 0.0 };
         }
         let v = &self.v;
-        self.z.par_iter_mut().enumerate().for_each(|(c, t)| {
-            let mut acc = [0.0; 5];
-            for (j, yj) in y.iter().enumerate() {
-                for k in 0..5 {
-                    acc[k] += yj * f64::from(v[j][c][k]);
+        self.z
+            .par_chunks_mut(VECTOR_BLOCK)
+            .enumerate()
+            .for_each(|(b, block)| {
+                let cells = b * VECTOR_BLOCK..b * VECTOR_BLOCK + block.len();
+                let z = block.as_flattened_mut();
+                z.fill(0.0);
+                for (vj, yj) in v.iter().zip(&y) {
+                    axpy(*yj, vj[cells.clone()].as_flattened(), z);
                 }
-            }
-            *t = acc;
-        });
+            });
         (g[k_used].abs(), breakdown)
     }
 
     /// w ← w − Σ_{i ≤ j} ⟨w, v_i⟩ v_i (one classical Gram–Schmidt pass), the
     /// coefficients added to column j of `h`. Returns ⟨w, w⟩ before and after, each
-    /// summed in the pass that reads w anyway.
+    /// summed in the pass that reads w anyway. Both passes work on blocks of cells
+    /// held in cache while each basis vector streams past them once, in loops over
+    /// contiguous numbers that vectorise.
     fn orthogonalize(&mut self, s: &NewtonSystem, j: usize, h: &mut [Vec<f64>]) -> (f64, f64) {
         let (w, basis) = (&self.w, &self.v[..=j]);
-        let mut c = super::reduction::sums(w.len(), j + 2, |cell, acc| {
-            let wt = s.weights(cell);
-            let wc = &w[cell];
+        let mut c = super::reduction::block_sums(w.len(), j + 2, |cells, acc| {
+            let w = w[cells.clone()].as_flattened();
+            let mut weighted = s.weights_of(cells.clone());
+            weighted.iter_mut().zip(w).for_each(|(a, x)| *a *= x);
             for (a, v) in acc.iter_mut().zip(basis) {
-                *a += (0..5)
-                    .map(|k| wc[k] * f64::from(v[cell][k]) * wt[k])
-                    .sum::<f64>();
+                *a += dot(&weighted, v[cells.clone()].as_flattened());
             }
-            acc[j + 1] += (0..5).map(|k| wc[k] * wc[k] * wt[k]).sum::<f64>();
+            acc[j + 1] += dot(&weighted, w);
         });
         let before = c.pop().unwrap_or(0.0);
-        let after = super::reduction::update_and_sum(&mut self.w, |cell, w| {
+        let after = super::reduction::update_blocks_and_sum(&mut self.w, |start, block| {
+            let cells = start..start + block.len();
+            let w = block.as_flattened_mut();
             for (ci, v) in c.iter().zip(basis) {
-                for k in 0..5 {
-                    w[k] -= ci * f64::from(v[cell][k]);
-                }
+                axpy(-ci, v[cells.clone()].as_flattened(), w);
             }
-            let wt = s.weights(cell);
-            (0..5).map(|k| w[k] * w[k] * wt[k]).sum::<f64>()
+            let mut weighted = s.weights_of(cells);
+            weighted.iter_mut().zip(w.iter()).for_each(|(a, x)| *a *= x);
+            dot(&weighted, w)
         });
         for (i, ci) in c.iter().enumerate() {
             h[i][j] += ci;
@@ -330,6 +339,38 @@ fn headroom(gas: &Gas, u: &Cons, z: &Cons) -> f64 {
         .min(ratio(gas.sound_speed(&w), du.norm()))
 }
 
+/// Partial sums per vectorised dot product: eight, so that the additions need not
+/// be reordered for the loop to run on vector registers.
+const LANES: usize = 8;
+
+/// Cells per block of the basis combination V y.
+const VECTOR_BLOCK: usize = 4096;
+
+/// Σ_l a_l b_l, summed in [`LANES`] interleaved partial sums.
+fn dot<T: Copy + Into<f64>>(a: &[f64], b: &[T]) -> f64 {
+    let (a_lanes, b_lanes) = (a.chunks_exact(LANES), b.chunks_exact(LANES));
+    let tail: f64 = a_lanes
+        .remainder()
+        .iter()
+        .zip(b_lanes.remainder())
+        .map(|(x, y)| x * (*y).into())
+        .sum();
+    let mut acc = [0.0; LANES];
+    for (x, y) in a_lanes.zip(b_lanes) {
+        for k in 0..LANES {
+            acc[k] += x[k] * y[k].into();
+        }
+    }
+    acc.iter().sum::<f64>() + tail
+}
+
+/// y ← y + a x, with x in the basis' single precision.
+fn axpy(a: f64, x: &[f32], y: &mut [f64]) {
+    y.iter_mut()
+        .zip(x)
+        .for_each(|(y, x)| *y += a * f64::from(*x));
+}
+
 /// v = a w, rounded to the basis' single precision.
 fn store_scaled(v: &mut [StoredCons], w: &[Cons], a: f64) {
     v.par_iter_mut()
@@ -339,7 +380,32 @@ fn store_scaled(v: &mut [StoredCons], w: &[Cons], a: f64) {
 
 #[cfg(test)]
 mod tests {
-    use super::headroom;
+    use super::{axpy, dot, headroom};
+
+    /// The lane-wise dot product and axpy against plain loops, for lengths with and
+    /// without a tail past the last full lane group; the sums agree to rounding.
+    #[test]
+    fn lane_sums_match_the_plain_loops() {
+        for n in [0, 1, 7, 8, 13, 64, 5 * 4096 + 3] {
+            let a: Vec<f64> = (0..n).map(|i| ((i as f64) * 0.37).sin() * 1e3).collect();
+            let b: Vec<f32> = (0..n).map(|i| ((i as f32) * 0.11).cos()).collect();
+            let plain: f64 = a.iter().zip(&b).map(|(x, y)| x * f64::from(*y)).sum();
+            let scale: f64 = a
+                .iter()
+                .zip(&b)
+                .map(|(x, y)| (x * f64::from(*y)).abs())
+                .sum();
+            assert!(
+                (dot(&a, &b) - plain).abs() <= 1e-13 * scale.max(1.0),
+                "n {n}"
+            );
+            let mut y = a.clone();
+            axpy(-0.5, &b, &mut y);
+            for i in 0..n {
+                assert_eq!(y[i], a[i] - 0.5 * f64::from(b[i]));
+            }
+        }
+    }
     use crate::flow::gas::{Gas, Prim};
     use crate::Vec3;
 

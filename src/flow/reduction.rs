@@ -3,6 +3,8 @@
 //! (rayon's `sum` splits adaptively; the last bits then vary from run to run, and a
 //! steady solve that ends in a limit cycle would not repeat itself.)
 
+use std::ops::Range;
+
 use rayon::prelude::*;
 
 /// Items per block.
@@ -17,14 +19,15 @@ pub fn sum(n: usize, f: impl Fn(usize) -> f64 + Sync) -> f64 {
     blocks.iter().sum()
 }
 
-/// The m sums Σ_{i < n} f(i)_l, l < m, where `f(i, acc)` adds item i's terms to
-/// `acc`; the same to the last bit on any number of threads.
-pub fn sums(n: usize, m: usize, f: impl Fn(usize, &mut [f64]) + Sync) -> Vec<f64> {
+/// The m sums over `0..n` in the fixed blocks of [`sum`]: `f(cells, acc)` adds
+/// the terms of the items in `cells` (one block) to `acc`; the same to the last
+/// bit on any number of threads.
+pub fn block_sums(n: usize, m: usize, f: impl Fn(Range<usize>, &mut [f64]) + Sync) -> Vec<f64> {
     let blocks: Vec<Vec<f64>> = (0..n.div_ceil(BLOCK))
         .into_par_iter()
         .map(|b| {
             let mut acc = vec![0.0; m];
-            (b * BLOCK..n.min((b + 1) * BLOCK)).for_each(|i| f(i, &mut acc));
+            f(b * BLOCK..n.min((b + 1) * BLOCK), &mut acc);
             acc
         })
         .collect();
@@ -35,20 +38,17 @@ pub fn sums(n: usize, m: usize, f: impl Fn(usize, &mut [f64]) + Sync) -> Vec<f64
     total
 }
 
-/// Updates every item of `v` by `f(i, &mut v[i])` in parallel and returns Σ of
-/// what `f` returns, summed in the blocks of [`sum`]: the same bits as a `sum` over
-/// the updated items, on any number of threads.
-pub fn update_and_sum<T: Send>(v: &mut [T], f: impl Fn(usize, &mut T) -> f64 + Sync) -> f64 {
+/// Updates `v` in the fixed blocks of [`sum`], `f(start, block)` in parallel with
+/// `start` the index of the block's first item, and returns Σ of what `f` returns,
+/// in block order: the same bits on any number of threads.
+pub fn update_blocks_and_sum<T: Send>(
+    v: &mut [T],
+    f: impl Fn(usize, &mut [T]) -> f64 + Sync,
+) -> f64 {
     let blocks: Vec<f64> = v
         .par_chunks_mut(BLOCK)
         .enumerate()
-        .map(|(b, chunk)| {
-            chunk
-                .iter_mut()
-                .enumerate()
-                .map(|(i, x)| f(b * BLOCK + i, x))
-                .sum()
-        })
+        .map(|(b, chunk)| f(b * BLOCK, chunk))
         .collect();
     blocks.iter().sum()
 }
@@ -72,14 +72,17 @@ mod tests {
         assert!((on(2) - serial).abs() < 1e-9 * serial.abs().max(1.0));
     }
 
-    /// The vector sums: each component as its scalar sum, bit for bit.
+    /// The block sums: each component as its scalar sum, bit for bit, when each
+    /// block adds its items in order.
     #[test]
-    fn vector_sums_match_the_scalar_sums() {
+    fn block_sums_match_the_scalar_sums() {
         let f = |i: usize| ((i as f64) * 0.37).sin() * 1e3;
         let n = 50_001;
-        let v = super::sums(n, 2, |i, acc| {
-            acc[0] += f(i);
-            acc[1] += 2.0 * f(i);
+        let v = super::block_sums(n, 2, |cells, acc| {
+            for i in cells {
+                acc[0] += f(i);
+                acc[1] += 2.0 * f(i);
+            }
         });
         assert_eq!(v[0].to_bits(), super::sum(n, f).to_bits());
         assert_eq!(v[1].to_bits(), super::sum(n, |i| 2.0 * f(i)).to_bits());
@@ -87,12 +90,16 @@ mod tests {
 
     /// The update's sum: the same bits as the scalar sum over the updated items.
     #[test]
-    fn update_and_sum_matches_the_sum_of_the_update() {
+    fn update_blocks_and_sum_matches_the_sum_of_the_update() {
         let n = 50_001;
         let mut v: Vec<f64> = (0..n).map(|i| (i as f64 * 0.37).sin()).collect();
-        let total = super::update_and_sum(&mut v, |i, x| {
-            *x = *x * 3.0 + i as f64;
-            *x * *x
+        let total = super::update_blocks_and_sum(&mut v, |start, block| {
+            let mut s = 0.0;
+            for (i, x) in block.iter_mut().enumerate() {
+                *x = *x * 3.0 + (start + i) as f64;
+                s += *x * *x;
+            }
+            s
         });
         assert_eq!(total.to_bits(), super::sum(n, |i| v[i] * v[i]).to_bits());
     }
