@@ -22,6 +22,7 @@ use rayon::prelude::*;
 
 use super::discretization::Discretization;
 use super::gas::{Cons, Gas};
+use super::reduction::BLOCK;
 use super::residual::{residual, ResidualOptions, Workspace};
 use crate::mesh::FluidMesh;
 use crate::Vec3;
@@ -72,9 +73,14 @@ impl NewtonSystem<'_> {
         std::array::from_fn(|k| w / (self.scale[k] * self.scale[k]))
     }
 
-    /// The weights of [`Self::weights`] of `cells`, five per cell in a row.
-    fn weights_of(&self, cells: std::ops::Range<usize>) -> Vec<f64> {
-        cells.flat_map(|i| self.weights(i)).collect()
+    /// w weighted by [`Self::weights`] over `cells` (`w` holds their five numbers
+    /// per cell in a row), so that ⟨w, b⟩ over them is `dot` of this and b.
+    fn weighted(&self, w: &[f64], cells: std::ops::Range<usize>) -> Vec<f64> {
+        cells
+            .flat_map(|i| self.weights(i))
+            .zip(w)
+            .map(|(a, x)| a * x)
+            .collect()
     }
 
     /// ⟨a, b⟩ weighted per cell by 1/D_i² and per component by 1/s_k².
@@ -237,10 +243,10 @@ impl Krylov {
         }
         let v = &self.v;
         self.z
-            .par_chunks_mut(VECTOR_BLOCK)
+            .par_chunks_mut(BLOCK)
             .enumerate()
             .for_each(|(b, block)| {
-                let cells = b * VECTOR_BLOCK..b * VECTOR_BLOCK + block.len();
+                let cells = b * BLOCK..b * BLOCK + block.len();
                 let z = block.as_flattened_mut();
                 z.fill(0.0);
                 for (vj, yj) in v.iter().zip(&y) {
@@ -259,8 +265,7 @@ impl Krylov {
         let (w, basis) = (&self.w, &self.v[..=j]);
         let mut c = super::reduction::block_sums(w.len(), j + 2, |cells, acc| {
             let w = w[cells.clone()].as_flattened();
-            let mut weighted = s.weights_of(cells.clone());
-            weighted.iter_mut().zip(w).for_each(|(a, x)| *a *= x);
+            let weighted = s.weighted(w, cells.clone());
             for (a, v) in acc.iter_mut().zip(basis) {
                 *a += dot(&weighted, v[cells.clone()].as_flattened());
             }
@@ -273,9 +278,7 @@ impl Krylov {
             for (ci, v) in c.iter().zip(basis) {
                 axpy(-ci, v[cells.clone()].as_flattened(), w);
             }
-            let mut weighted = s.weights_of(cells);
-            weighted.iter_mut().zip(w.iter()).for_each(|(a, x)| *a *= x);
-            dot(&weighted, w)
+            dot(&s.weighted(w, cells), w)
         });
         for (i, ci) in c.iter().enumerate() {
             h[i][j] += ci;
@@ -343,9 +346,6 @@ fn headroom(gas: &Gas, u: &Cons, z: &Cons) -> f64 {
 /// be reordered for the loop to run on vector registers.
 const LANES: usize = 8;
 
-/// Cells per block of the basis combination V y.
-const VECTOR_BLOCK: usize = 4096;
-
 /// Σ_l a_l b_l, summed in [`LANES`] interleaved partial sums.
 fn dot<T: Copy + Into<f64>>(a: &[f64], b: &[T]) -> f64 {
     let (a_lanes, b_lanes) = (a.chunks_exact(LANES), b.chunks_exact(LANES));
@@ -381,6 +381,8 @@ fn store_scaled(v: &mut [StoredCons], w: &[Cons], a: f64) {
 #[cfg(test)]
 mod tests {
     use super::{axpy, dot, headroom};
+    use crate::flow::gas::{Gas, Prim};
+    use crate::Vec3;
 
     /// The lane-wise dot product and axpy against plain loops, for lengths with and
     /// without a tail past the last full lane group; the sums agree to rounding.
@@ -406,8 +408,6 @@ mod tests {
             }
         }
     }
-    use crate::flow::gas::{Gas, Prim};
-    use crate::Vec3;
 
     /// [`super::headroom`]: with ε = 10⁻³ × the headroom, as the products take it,
     /// the perturbed state keeps ρ, ρE and p within 0.2 % of their values for any

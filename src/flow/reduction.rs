@@ -8,7 +8,7 @@ use std::ops::Range;
 use rayon::prelude::*;
 
 /// Items per block.
-const BLOCK: usize = 4096;
+pub const BLOCK: usize = 4096;
 
 /// Σ_{i < n} f(i), the same to the last bit on any number of threads.
 pub fn sum(n: usize, f: impl Fn(usize) -> f64 + Sync) -> f64 {
