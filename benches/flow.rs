@@ -7,7 +7,9 @@
 //! (`lusgs_sequential`, one block: the order before the parallel sweeps), and the
 //! LU-SGS sweep alone likewise; and one Newton–Krylov iteration in its parts
 //! (Jacobian assembly, block ILU(0) factorisation and solve, FGMRES), for Rusanov
-//! and for HLL with its defaults (`*_hll`, with its second-order residual).
+//! and for HLL with its defaults (`*_hll`, with its second-order residual), and
+//! for Rusanov the half-slope Jacobian's assembly, factorisation and solve
+//! (`newton_half_slope_*`).
 
 use std::path::Path;
 use std::time::Duration;
@@ -18,8 +20,9 @@ use criterion::{criterion_group, criterion_main, Criterion, SamplingMode};
 
 use aerorod::case::{Case, MeshPreset};
 use aerorod::flow::gmres::{Krylov, NewtonSystem};
+use aerorod::flow::half_slope::{HalfSlopeJacobian, Linearisation};
 use aerorod::flow::ilu::BlockIlu;
-use aerorod::flow::jacobian::{BlockMatrix, JacobianForm};
+use aerorod::flow::jacobian::{BlockMatrix, FirstOrderJacobian, JacobianForm};
 use aerorod::flow::lusgs::lusgs;
 use aerorod::flow::stepper::local_diagonal;
 use aerorod::flow::sweep_order::SweepOrder;
@@ -181,10 +184,10 @@ fn newton_parts(
     };
     let (time_diag, weight) = (lam_sum(0.0), lam_sum(0.5));
     let scale = [1.0, 1787.0, 1787.0, 1787.0, 2.1e6];
-    let mut jac = BlockMatrix::new(mesh, d);
+    let mut jac = FirstOrderJacobian::new(mesh, d);
     // The preconditioner's form of the flux's Newton defaults.
     let form = JacobianForm::of(&Numerics::euler_defaults(p.opt.flux, TimeScheme::Newton));
-    let assemble = |jac: &mut BlockMatrix| {
+    let assemble = |jac: &mut FirstOrderJacobian| {
         let o = &p.opt;
         jac.assemble(
             mesh,
@@ -204,17 +207,14 @@ fn newton_parts(
     g.bench_function(format!("newton_jacobian_assembly_{flux}"), |bch| {
         bch.iter(|| pool.install(|| assemble(&mut jac)))
     });
-    let mut ilu = BlockIlu::new(&jac);
-    let mut lu = jac.clone();
-    g.bench_function(format!("newton_ilu0_factor_{flux}"), |bch| {
-        bch.iter(|| {
-            lu.val.copy_from_slice(&jac.val);
-            pool.install(|| ilu.factor(&mut lu))
-        })
-    });
-    g.bench_function(format!("newton_ilu0_solve_{flux}"), |bch| {
-        bch.iter(|| pool.install(|| ilu.solve(&lu, &ws.residual, &mut b.du)))
-    });
+    let (ilu, lu) = ilu_parts(
+        g,
+        &format!("newton_ilu0_{{}}_{flux}"),
+        pool,
+        &jac.matrix,
+        &ws.residual,
+        &mut b.du,
+    );
     let mut krylov = Krylov::new(mesh, 30);
     let rhs = ws.residual.clone();
     let sys = NewtonSystem {
@@ -237,6 +237,60 @@ fn newton_parts(
             })
         })
     });
+    if p.opt.limiter == LimiterKind::Venkatakrishnan {
+        // R(U) again: the products of the solve left their states in `ws`.
+        let o = &p.opt;
+        pool.install(|| residual(mesh, d, &p.gas, o, p.u, ws));
+        let form = JacobianForm {
+            rusanov_share: 0.0,
+            dissipation: 1.0,
+        };
+        let lin = Linearisation::new(mesh, d, &p.gas, o, form, &scale, ws);
+        half_slope_parts(g, flux, pool, &lin, &time_diag, &mut b.du);
+    }
+}
+
+/// The half-slope Jacobian's parts (the end-game preconditioner) at the state of
+/// `lin`: assembly on the two-ring pattern, block ILU(0) factorisation and one
+/// application.
+fn half_slope_parts(
+    g: &mut criterion::BenchmarkGroup<criterion::measurement::WallTime>,
+    flux: &str,
+    pool: &rayon::ThreadPool,
+    lin: &Linearisation,
+    time_diag: &[f64],
+    du: &mut [Cons],
+) {
+    let mut jac = HalfSlopeJacobian::new(lin.mesh, lin.d);
+    g.bench_function(format!("newton_half_slope_assembly_{flux}"), |bch| {
+        bch.iter(|| pool.install(|| jac.assemble(lin, time_diag)))
+    });
+    let name = format!("newton_half_slope_ilu0_{{}}_{flux}");
+    ilu_parts(g, &name, pool, &jac.matrix, &lin.ws.residual, du);
+}
+
+/// The block ILU(0) of `a`: its factorisation and one application to `rhs`, timed
+/// as `name` with `{}` replaced by `factor` and `solve`. Returns the factors.
+fn ilu_parts(
+    g: &mut criterion::BenchmarkGroup<criterion::measurement::WallTime>,
+    name: &str,
+    pool: &rayon::ThreadPool,
+    a: &BlockMatrix,
+    rhs: &[Cons],
+    du: &mut [Cons],
+) -> (BlockIlu, BlockMatrix) {
+    let mut ilu = BlockIlu::new(a);
+    let mut lu = a.clone();
+    g.bench_function(name.replace("{}", "factor"), |bch| {
+        bch.iter(|| {
+            lu.val.copy_from_slice(&a.val);
+            pool.install(|| ilu.factor(&mut lu))
+        })
+    });
+    g.bench_function(name.replace("{}", "solve"), |bch| {
+        bch.iter(|| pool.install(|| ilu.solve(&lu, rhs, du)))
+    });
+    (ilu, lu)
 }
 
 /// The fixed inputs of the iteration.

@@ -98,6 +98,29 @@ fn coarse_rod_converges_to_1e10_within_100_second_order_iterations() {
     assert!((drag(&seq) - drag(&r)).abs() < 1e-8);
 }
 
+/// The half-slope preconditioner (`newton_half_slope_drop`, on by default) and
+/// the first-order one alone (0) converge the coarse rod to one discrete solution:
+/// both to 1e-10 from the grid-sequenced start, their C_D within 1e-8 (the room a
+/// 1e-10 residual leaves), and the end-game under J_½ takes fewer Krylov steps
+/// (the iterates do not depend on the machine, so the counts are reproducible).
+#[test]
+fn the_half_slope_preconditioner_converges_to_the_same_solution_in_fewer_krylov_steps() {
+    let krylov = |r: &FlowResult| -> usize { r.history.iter().map(|h| h.linear_iterations).sum() };
+    let shipped = converged_at_second_order(aerorod::flow::FluxScheme::Rusanov, 100, |_| {});
+    let first = converged_at_second_order(aerorod::flow::FluxScheme::Rusanov, 100, |c| {
+        c.spec.flow.newton_half_slope_drop = Some(0.0);
+    });
+    eprintln!(
+        "half-slope: {} iterations, {} Krylov steps; first-order only: {}, {}",
+        shipped.iterations,
+        krylov(&shipped),
+        first.iterations,
+        krylov(&first)
+    );
+    assert!((drag(&shipped) - drag(&first)).abs() < 1e-8);
+    assert!(krylov(&shipped) < krylov(&first));
+}
+
 /// GMRES restarts (`newton_krylov_restarts`) give back the Newton steps a short
 /// Krylov basis truncates: with 8 vectors a cycle ends above the Eisenstat–Walker
 /// tolerance in the end-game, so the unrestarted Newton converges only linearly

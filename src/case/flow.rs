@@ -96,6 +96,9 @@ pub struct FlowSpec {
     /// The most Newton steps one preconditioner factorisation serves at a constant
     /// CFL (default [`Numerics::default_newton_preconditioner_lag`]; 1: every step).
     pub newton_preconditioner_lag: Option<usize>,
+    /// The residual drop at which Newton's preconditioner becomes the ILU(0) of the
+    /// half-slope Jacobian (default [`Numerics::HALF_SLOPE_DROP`]; 0: never).
+    pub newton_half_slope_drop: Option<f64>,
     /// `time_scheme = "newton"`: Newton takes over from LU-SGS once the second-order
     /// residual has fallen to this fraction of its peak (1: at once).
     pub newton_switch: f64,
@@ -169,6 +172,7 @@ impl Default for FlowSpec {
             newton_krylov_tol: n.newton_krylov_tol,
             newton_krylov_restarts: n.newton_krylov_restarts,
             newton_preconditioner_lag: None,
+            newton_half_slope_drop: None,
             newton_switch: n.newton_switch,
             newton_switch_drop: n.newton_switch_drop,
             startup_iterations: None,
@@ -238,6 +242,9 @@ impl FlowSpec {
             newton_preconditioner_lag: self
                 .newton_preconditioner_lag
                 .unwrap_or(base.newton_preconditioner_lag),
+            newton_half_slope_drop: self
+                .newton_half_slope_drop
+                .unwrap_or(base.newton_half_slope_drop),
             newton_switch: self.newton_switch,
             newton_switch_drop: self.newton_switch_drop,
             newton_second_order: false,
@@ -338,6 +345,14 @@ pub(super) fn validate_flow(f: &FlowSpec) -> Result<(), (String, String)> {
             "limiter_freeze_drop",
             format!("must lie in [0, 1) (got {})", f.limiter_freeze_drop),
         );
+    }
+    if let Some(v) = f.newton_half_slope_drop {
+        if !(0.0..1.0).contains(&v) {
+            return bad(
+                "newton_half_slope_drop",
+                format!("must lie in [0, 1) (got {v})"),
+            );
+        }
     }
     if !(f.cd_tolerance.is_finite() && f.cd_tolerance >= 0.0) {
         return bad(

@@ -179,6 +179,38 @@ impl Gas {
         ) * k
     }
 
+    /// ∂U/∂q at `w`, q = (ρ, u, v, w, p): rows ρ; ρu = u ρ + ρ u; ρE = ½|u|² ρ +
+    /// ρ uᵀ u + p/(γ−1).
+    pub fn cons_jacobian(&self, w: &Prim) -> SMatrix<f64, 5, 5> {
+        let (u, rho) = (w.vel, w.rho);
+        let mut m = SMatrix::<f64, 5, 5>::zeros();
+        m[(0, 0)] = 1.0;
+        for i in 0..3 {
+            m[(i + 1, 0)] = u[i];
+            m[(i + 1, i + 1)] = rho;
+            m[(4, i + 1)] = rho * u[i];
+        }
+        m[(4, 0)] = 0.5 * u.norm_squared();
+        m[(4, 4)] = 1.0 / self.gm1;
+        m
+    }
+
+    /// ∂q/∂U at `w`, the inverse of [`Self::cons_jacobian`]: ∂u/∂U = [−u, 1, 0, 0,
+    /// 0]/ρ (and alike), ∂p/∂U = (γ−1) [½|u|², −uᵀ, 1].
+    pub fn prim_jacobian(&self, w: &Prim) -> SMatrix<f64, 5, 5> {
+        let (u, g1) = (w.vel, self.gm1);
+        let mut m = SMatrix::<f64, 5, 5>::zeros();
+        m[(0, 0)] = 1.0;
+        for i in 0..3 {
+            m[(i + 1, 0)] = -u[i] / w.rho;
+            m[(i + 1, i + 1)] = 1.0 / w.rho;
+            m[(4, i + 1)] = -g1 * u[i];
+        }
+        m[(4, 0)] = 0.5 * g1 * u.norm_squared();
+        m[(4, 4)] = g1;
+        m
+    }
+
     /// |u| + c, m/s: the face spectral radius of the implicit operator. It bounds the
     /// dissipation of every flux here, including the AUSM-family pressure fluxes whose
     /// velocity diffusion scales with the full speed |u| rather than with |uₙ| + c
@@ -213,6 +245,47 @@ impl Prim {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// [`Gas::cons_jacobian`] against central differences of `to_cons` in q (steps
+    /// 10⁻⁶ of each variable's size, truncation ≈ 10⁻¹² relative), and
+    /// [`Gas::prim_jacobian`] as its inverse.
+    #[test]
+    fn primitive_jacobians_are_the_derivatives_and_inverse() {
+        let g = Gas::new(1.4, 287.05);
+        let w = Prim {
+            rho: 0.7,
+            vel: Vec3::new(1500.0, -200.0, 40.0),
+            p: 3.0e4,
+        };
+        let m = g.cons_jacobian(&w);
+        let q = [w.rho, w.vel.x, w.vel.y, w.vel.z, w.p];
+        for j in 0..5 {
+            let h = 1e-6 * if (1..4).contains(&j) { 1500.0 } else { q[j] };
+            let at = |dh: f64| {
+                let mut x = q;
+                x[j] += dh;
+                g.to_cons(&Prim {
+                    rho: x[0],
+                    vel: Vec3::new(x[1], x[2], x[3]),
+                    p: x[4],
+                })
+            };
+            let (up, dn) = (at(h), at(-h));
+            for i in 0..5 {
+                let fd = (up[i] - dn[i]) / (2.0 * h);
+                let size = m.row(i).abs().max() + 1e-300;
+                assert!((m[(i, j)] - fd).abs() <= 1e-8 * size, "({i}, {j})");
+            }
+        }
+        // M P = I to rounding: each entry within 10⁻¹⁴ of the sum of the magnitudes
+        // of its products (|M| |P|), which reach 10⁶ through ½|u|².
+        let p = g.prim_jacobian(&w);
+        let (gap, size) = (m * p - SMatrix::<f64, 5, 5>::identity(), m.abs() * p.abs());
+        assert!(gap
+            .iter()
+            .zip(size.iter())
+            .all(|(e, s)| e.abs() <= 1e-14 * s));
+    }
 
     #[test]
     fn conversions_round_trip() {

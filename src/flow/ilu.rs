@@ -44,6 +44,15 @@ struct Part<'a> {
 }
 
 impl BlockIlu {
+    /// The pivots of no matrix (to be replaced by [`Self::new`] before use).
+    pub fn empty() -> Self {
+        Self {
+            bounds: vec![0],
+            inside: Vec::new(),
+            inv_diag: Vec::new(),
+        }
+    }
+
     pub fn new(a: &BlockMatrix) -> Self {
         let n = a.n_rows();
         let p = PARTS.clamp(1, n.max(1));
@@ -185,7 +194,7 @@ fn sub_product(acc: &mut Cons, b: &StoredBlock, x: &Cons) {
 }
 
 /// `v` cut at the increasing offsets `cuts` (first 0, last `v.len()`).
-fn split_by<T>(mut v: &mut [T], cuts: impl Iterator<Item = usize>) -> Vec<&mut [T]> {
+pub(super) fn split_by<T>(mut v: &mut [T], cuts: impl Iterator<Item = usize>) -> Vec<&mut [T]> {
     let mut out = Vec::new();
     let mut at = 0;
     for (i, c) in cuts.enumerate() {

@@ -39,6 +39,48 @@ pub struct BlockMatrix {
     pub val: Vec<StoredBlock>,
     /// Index of the diagonal block of each row in `col`/`val`.
     pub diag: Vec<usize>,
+}
+
+impl BlockMatrix {
+    /// The zero-valued matrix whose row r has the columns `rows(r)` (any order,
+    /// repeats allowed; r itself is added), for r in 0..n.
+    pub fn from_rows(n: usize, mut rows: impl FnMut(usize) -> Vec<usize>) -> Self {
+        let mut row_start = Vec::with_capacity(n + 1);
+        let (mut col, mut diag) = (Vec::new(), Vec::with_capacity(n));
+        row_start.push(0);
+        for r in 0..n {
+            let mut cols = rows(r);
+            cols.push(r);
+            cols.sort_unstable();
+            cols.dedup();
+            diag.push(row_start[r] + cols.binary_search(&r).unwrap_or(0));
+            col.extend_from_slice(&cols);
+            row_start.push(col.len());
+        }
+        Self {
+            val: vec![StoredBlock::zeros(); col.len()],
+            row_start,
+            col,
+            diag,
+        }
+    }
+
+    pub fn n_rows(&self) -> usize {
+        self.diag.len()
+    }
+
+    /// The slot of block (r, c), which must be in the pattern.
+    pub fn slot(&self, r: usize, c: usize) -> usize {
+        let (s, e) = (self.row_start[r], self.row_start[r + 1]);
+        s + self.col[s..e].binary_search(&c).unwrap_or(0)
+    }
+}
+
+/// The first-order Jacobian on the pattern of the cell adjacency, with the slots
+/// of each face's blocks.
+#[derive(Debug, Clone)]
+pub struct FirstOrderJacobian {
+    pub matrix: BlockMatrix,
     /// Per internal face: the slots of (owner, neighbour) and (neighbour, owner),
     /// each slot belonging to this face alone.
     face_slot: Vec<[usize; 2]>,
@@ -68,49 +110,27 @@ impl Slots {
     }
 }
 
-impl BlockMatrix {
+impl FirstOrderJacobian {
     /// The pattern of the cell adjacency of `mesh` (diagonal plus one block per
     /// internal face on each side), zero-valued.
     pub fn new(mesh: &FluidMesh, d: &Discretization) -> Self {
-        let nc = mesh.n_cells();
-        let mut row_start = Vec::with_capacity(nc + 1);
-        let (mut col, mut diag) = (Vec::new(), Vec::with_capacity(nc));
-        row_start.push(0);
-        for c in 0..nc {
-            let mut cols: Vec<usize> = mesh
-                .cell_faces(c)
+        let matrix = BlockMatrix::from_rows(mesh.n_cells(), |c| {
+            mesh.cell_faces(c)
                 .iter()
                 .filter_map(|&f| d.other(mesh, f, c))
-                .chain(std::iter::once(c))
-                .collect();
-            cols.sort_unstable();
-            cols.dedup();
-            diag.push(row_start[c] + cols.binary_search(&c).unwrap_or(0));
-            col.extend_from_slice(&cols);
-            row_start.push(col.len());
-        }
-        let slot = |r: usize, c: usize| -> usize {
-            let cols = &col[row_start[r]..row_start[r + 1]];
-            row_start[r] + cols.binary_search(&c).unwrap_or(0)
-        };
+                .collect()
+        });
         let face_slot = (0..d.n_internal)
             .map(|f| {
                 let (o, n) = (mesh.owner[f], mesh.neighbour[f]);
-                [slot(o, n), slot(n, o)]
+                [matrix.slot(o, n), matrix.slot(n, o)]
             })
             .collect();
         Self {
-            val: vec![StoredBlock::zeros(); col.len()],
             boundary_jac: vec![Block::zeros(); mesh.n_faces() - d.n_internal],
-            row_start,
-            col,
-            diag,
+            matrix,
             face_slot,
         }
-    }
-
-    pub fn n_rows(&self) -> usize {
-        self.diag.len()
     }
 
     /// Assembles V/Δt + ∂R₁/∂U at `u` for `flux`, its internal faces' blocks of the
@@ -148,7 +168,7 @@ impl BlockMatrix {
             scale,
         };
         let kappa = |f: usize| viscous_kappa.map_or(0.0, |k| k[f]);
-        let slots = Slots(self.val.as_mut_ptr());
+        let slots = Slots(self.matrix.val.as_mut_ptr());
         // Off-diagonal slots: (o, n) = ∂F̂/∂U_n, (n, o) = −∂F̂/∂U_o; each face owns
         // its two slots, so the writes of the tasks never meet.
         let face_slot = &self.face_slot;
@@ -173,7 +193,7 @@ impl BlockMatrix {
                 *jac = face.boundary(&u[mesh.owner[f]], &d.normal[f], &d.bc[b], w) * d.area[f]
                     + diffusion * kappa(f);
             });
-        let diag = &self.diag;
+        let diag = &self.matrix.diag;
         // SAFETY: this pass writes the diagonal slots (row c's by task c alone) and
         // reads off-diagonal ones only.
         (0..diag.len()).into_par_iter().for_each(|c| unsafe {
@@ -232,13 +252,13 @@ impl JacobianForm {
 }
 
 /// The face flux and the differences of it.
-struct FaceFlux<'a> {
-    gas: &'a Gas,
-    flux: FluxScheme,
-    form: JacobianForm,
-    inf: &'a Prim,
-    consts: FluxConstants,
-    scale: &'a [f64; 5],
+pub struct FaceFlux<'a> {
+    pub gas: &'a Gas,
+    pub flux: FluxScheme,
+    pub form: JacobianForm,
+    pub inf: &'a Prim,
+    pub consts: FluxConstants,
+    pub scale: &'a [f64; 5],
 }
 
 impl FaceFlux<'_> {
@@ -259,7 +279,7 @@ impl FaceFlux<'_> {
     }
 
     /// [∂F̂/∂U_L, ∂F̂/∂U_R] of an internal face in the [`JacobianForm`] of `self`.
-    fn internal(&self, ul: &Cons, ur: &Cons, n: &crate::Vec3, omega: f64) -> [Block; 2] {
+    pub fn internal(&self, ul: &Cons, ur: &Cons, n: &crate::Vec3, omega: f64) -> [Block; 2] {
         let (l, r) = (self.gas.to_prim(ul), self.gas.to_prim(ur));
         let upwind = self.blended(ul, ur, (&l, &r), n, omega);
         let d = self.form.dissipation;
@@ -307,7 +327,7 @@ impl FaceFlux<'_> {
     }
 
     /// d F̂(U, G(U))/dU of a boundary face with condition `bc`.
-    fn boundary(
+    pub fn boundary(
         &self,
         u: &Cons,
         n: &crate::Vec3,

@@ -28,6 +28,7 @@ pub mod forces;
 pub mod friction;
 pub mod gas;
 pub mod gmres;
+pub mod half_slope;
 pub mod ilu;
 pub mod jacobian;
 pub mod lusgs;

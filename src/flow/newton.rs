@@ -4,7 +4,10 @@
 //! residual applied matrix-free ([`super::gmres`], GMRES) and right-preconditioned
 //! by the block ILU(0) ([`super::ilu`]) of the assembled first-order Jacobian of the
 //! same flux and boundary conditions ([`super::jacobian`]), plus, for the viscous
-//! models, a thin-layer diffusion approximation of the viscous flux Jacobian. With the switched-
+//! models, a thin-layer diffusion approximation of the viscous flux Jacobian. Below a
+//! residual drop of `newton_half_slope_drop` the preconditioner becomes the ILU(0)
+//! of the half-slope Jacobian ([`super::half_slope`]), which lies nearer the
+//! second-order operator (Euler, Venkatakrishnan limiter). With the switched-
 //! evolution-relaxation CFL of [`super::control::Cfl`] growing to 10⁴…10⁶ the step
 //! tends to Newton's, and the iteration converges to machine precision. Each linear
 //! solve goes to the Eisenstat–Walker tolerance ([`Forcing`]). The steady driver
@@ -14,8 +17,10 @@
 use super::control::linear_solve_succeeded;
 use super::gas::Cons;
 use super::gmres::{Krylov, NewtonSystem};
+use super::half_slope::{HalfSlopeJacobian, Linearisation};
 use super::ilu::BlockIlu;
-use super::jacobian::{BlockMatrix, JacobianForm};
+use super::jacobian::{BlockMatrix, FirstOrderJacobian, JacobianForm};
+use super::reconstruction::LimiterKind;
 use super::residual::Workspace;
 use super::stepper::{apply_update, local_diagonal, StepContext, Stepper};
 use super::viscous::diffusion_coefficients;
@@ -24,8 +29,12 @@ use crate::mesh::FluidMesh;
 /// Assembled Jacobian (factorised in place), its pivots and the Krylov space,
 /// allocated once per solve.
 pub struct NewtonStepper {
-    jac: BlockMatrix,
+    /// The Jacobian of the preconditioner (none before the first factorisation).
+    jac: Option<Preconditioner>,
     ilu: BlockIlu,
+    /// The half-slope Jacobian has taken over (it keeps the preconditioner from
+    /// then on), or its factorisation failed (J₁ keeps it from then on).
+    half_slope: HalfSlopeState,
     time_diag: Vec<f64>,
     weight: Vec<f64>,
     du: Vec<Cons>,
@@ -97,12 +106,12 @@ impl Forcing {
 }
 
 impl NewtonStepper {
-    pub fn new(mesh: &FluidMesh, disc: &super::Discretization, krylov_dim: usize) -> Self {
-        let jac = BlockMatrix::new(mesh, disc);
+    pub fn new(mesh: &FluidMesh, krylov_dim: usize) -> Self {
         let nc = mesh.n_cells();
         Self {
-            ilu: BlockIlu::new(&jac),
-            jac,
+            jac: None,
+            ilu: BlockIlu::empty(),
+            half_slope: HalfSlopeState::Waiting,
             time_diag: vec![0.0; nc],
             weight: vec![0.0; nc],
             du: vec![[0.0; 5]; nc],
@@ -115,32 +124,135 @@ impl NewtonStepper {
         }
     }
 
-    /// Assembles the first-order Jacobian at `u` with the time term of this step
-    /// and factorises it; false at a singular pivot (nothing is then held for reuse).
+    /// Assembles the preconditioner's Jacobian at `u` with the time term of this
+    /// step and factorises it; false at a singular pivot (nothing is then held for
+    /// reuse). A singular half-slope factorisation hands the preconditioner back to
+    /// J₁ for the rest of the solve.
     fn factorise(&mut self, cx: &StepContext, u: &[Cons], ws: &Workspace) -> bool {
-        let o = cx.opt;
-        let kappa = o.viscous.map(|_| {
-            diffusion_coefficients(cx.mesh, cx.disc, &ws.prim, &ws.viscous, &mut self.kappa);
-            self.kappa.as_slice()
-        });
-        self.jac.assemble(
-            cx.mesh,
-            cx.disc,
-            cx.gas,
-            o.flux,
-            JacobianForm::of(cx.num),
-            &o.inf,
-            o.flux_constants,
-            &cx.u_scale,
-            u,
-            &ws.face_sensor,
-            &self.time_diag,
-            kappa,
-        );
-        let factored = self.ilu.factor(&mut self.jac);
+        let half = self.wants_half_slope(cx);
+        if !self.holds(half) {
+            // Free the old Jacobian before the new one is allocated.
+            self.jac = None;
+            let jac = if half {
+                Preconditioner::HalfSlope(HalfSlopeJacobian::new(cx.mesh, cx.disc))
+            } else {
+                Preconditioner::FirstOrder(FirstOrderJacobian::new(cx.mesh, cx.disc))
+            };
+            self.ilu = BlockIlu::new(jac.matrix());
+            self.jac = Some(jac);
+        }
+        let Some(jac) = self.jac.as_mut() else {
+            return false;
+        };
+        match jac {
+            Preconditioner::FirstOrder(j) => {
+                assemble_first_order(j, cx, u, ws, &self.time_diag, &mut self.kappa)
+            }
+            Preconditioner::HalfSlope(j) => {
+                let form = JacobianForm {
+                    dissipation: 1.0,
+                    ..JacobianForm::of(cx.num)
+                };
+                let (mesh, disc, scale) = (cx.mesh, cx.disc, &cx.u_scale);
+                let lin = Linearisation::new(mesh, disc, cx.gas, cx.opt, form, scale, ws);
+                j.assemble(&lin, &self.time_diag);
+            }
+        }
+        let factored = self.ilu.factor(jac.matrix_mut());
         self.factored = factored.then_some((cx.cfl, 1));
+        if !factored && half {
+            self.half_slope = HalfSlopeState::Failed;
+            return self.factorise(cx, u, ws);
+        }
         factored
     }
+
+    /// Whether this step's preconditioner is J_½: it has taken over and still
+    /// applies.
+    fn wants_half_slope(&self, cx: &StepContext) -> bool {
+        self.half_slope == HalfSlopeState::Active && half_slope_fits(cx.opt)
+    }
+
+    /// Whether the Jacobian held is J_½ (`half`) or J₁ (not `half`).
+    fn holds(&self, half: bool) -> bool {
+        self.jac.as_ref().is_some_and(|j| j.is_half_slope() == half)
+    }
+}
+
+/// Assembles J₁ (with the thin-layer viscous approximation for the viscous models)
+/// at `u`.
+fn assemble_first_order(
+    jac: &mut FirstOrderJacobian,
+    cx: &StepContext,
+    u: &[Cons],
+    ws: &Workspace,
+    time_diag: &[f64],
+    kappa: &mut [f64],
+) {
+    let o = cx.opt;
+    let kappa = o.viscous.map(|_| {
+        diffusion_coefficients(cx.mesh, cx.disc, &ws.prim, &ws.viscous, kappa);
+        &*kappa
+    });
+    jac.assemble(
+        cx.mesh,
+        cx.disc,
+        cx.gas,
+        o.flux,
+        JacobianForm::of(cx.num),
+        &o.inf,
+        o.flux_constants,
+        &cx.u_scale,
+        u,
+        &ws.face_sensor,
+        time_diag,
+        kappa,
+    );
+}
+
+/// The Jacobian the preconditioner factorises.
+enum Preconditioner {
+    FirstOrder(FirstOrderJacobian),
+    HalfSlope(HalfSlopeJacobian),
+}
+
+impl Preconditioner {
+    fn is_half_slope(&self) -> bool {
+        matches!(self, Self::HalfSlope(_))
+    }
+
+    fn matrix(&self) -> &BlockMatrix {
+        match self {
+            Self::FirstOrder(j) => &j.matrix,
+            Self::HalfSlope(j) => &j.matrix,
+        }
+    }
+
+    fn matrix_mut(&mut self) -> &mut BlockMatrix {
+        match self {
+            Self::FirstOrder(j) => &mut j.matrix,
+            Self::HalfSlope(j) => &mut j.matrix,
+        }
+    }
+}
+
+/// Whether the half-slope Jacobian preconditions ([`super::half_slope`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum HalfSlopeState {
+    /// Not yet: J₁ preconditions.
+    Waiting,
+    /// It has taken over.
+    Active,
+    /// Its factorisation failed: J₁ preconditions to the end.
+    Failed,
+}
+
+/// Whether J_½ applies to the residual `o`: second order with the Venkatakrishnan
+/// limiter (J_½ holds its φ fixed, frozen or not: near convergence a live φ
+/// hardly moves; van Albada's face slopes are not linearised there) and inviscid
+/// (J₁ carries the viscous approximation).
+fn half_slope_fits(o: &super::ResidualOptions) -> bool {
+    o.second_order && o.limiter == LimiterKind::Venkatakrishnan && o.viscous.is_none()
 }
 
 impl Stepper for NewtonStepper {
@@ -149,7 +261,15 @@ impl Stepper for NewtonStepper {
         local_diagonal(cx.mesh, lam, cx.cfl, 0.0, &mut self.time_diag);
         local_diagonal(cx.mesh, lam, cx.cfl, 0.5, &mut self.weight);
         let lag = cx.num.newton_preconditioner_lag;
-        if reuses(self.factored, cx.cfl, lag, self.linear_residual) {
+        if self.half_slope == HalfSlopeState::Waiting
+            && cx.num.half_slope_serves()
+            && half_slope_fits(cx.opt)
+            && cx.residual_drop <= cx.num.newton_half_slope_drop
+        {
+            self.half_slope = HalfSlopeState::Active;
+        }
+        let current = self.holds(self.wants_half_slope(cx));
+        if current && reuses(self.factored, cx.cfl, lag, self.linear_residual) {
             self.factored = self.factored.map(|(cfl, age)| (cfl, age + 1));
         } else if !self.factorise(cx, u, ws) {
             // A singular pivot: no step this time (the CFL controller cuts back).
@@ -171,7 +291,10 @@ impl Stepper for NewtonStepper {
             diag: &self.weight,
             scale: cx.u_scale,
         };
-        let (ilu, lu) = (&self.ilu, &self.jac);
+        let Some(jac) = self.jac.as_ref() else {
+            return Some(0);
+        };
+        let (ilu, lu) = (&self.ilu, jac.matrix());
         let mut precond = |v: &[Cons], z: &mut [Cons]| ilu.solve(lu, v, z);
         let needed = cx.num.residual_drop / cx.residual_drop;
         let tol = self

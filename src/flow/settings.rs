@@ -129,6 +129,10 @@ pub struct Numerics {
     /// kept while the CFL stays where it was factorised (at the cap) and each linear
     /// solve succeeds (1: factorise at every step).
     pub newton_preconditioner_lag: usize,
+    /// Newton's preconditioner becomes the ILU(0) of the half-slope Jacobian
+    /// ([`super::half_slope`]) once the residual drop has fallen to this (0: never;
+    /// second order with the Venkatakrishnan limiter, Euler only).
+    pub newton_half_slope_drop: f64,
     /// Newton takes over from the LU-SGS start-up once the second-order residual has
     /// fallen to this fraction of its peak (1: at the start of the second-order phase).
     pub newton_switch: f64,
@@ -206,6 +210,10 @@ impl Numerics {
     /// The CFL growth of [`Default`] and of the schemes and fluxes that gain
     /// nothing from a faster one.
     pub const CFL_GROWTH: f64 = 1.1;
+
+    /// The residual drop at which the half-slope Jacobian takes over Newton's
+    /// preconditioner by default (`newton_half_slope_drop`).
+    pub const HALF_SLOPE_DROP: f64 = 3e-6;
 
     /// The CFL growth per iteration when the case gives none (`cfl_growth`: the
     /// LU-SGS start-up's ramp and the factor of Newton's SER law): 2 for Newton
@@ -324,6 +332,23 @@ impl Numerics {
         }
     }
 
+    /// Whether the half-slope preconditioner can serve these solves: Newton at
+    /// second order with the Venkatakrishnan limiter, stopping at least a decade
+    /// below `newton_half_slope_drop` (for less its assembly and factorisation
+    /// would serve a step or two, at 2.5 times the memory of J₁), for a flux
+    /// with exact face Jacobians (Rusanov, HLL). For the others the differenced
+    /// assembly, repeated every step at their lag of one, costs more than it
+    /// saves: coarse HLLC 213 end-game Krylov steps against 280, but 2–5 s slower
+    /// in 15–19 s (docs/flow.md).
+    pub fn half_slope_serves(&self) -> bool {
+        self.time_scheme == TimeScheme::Newton
+            && self.flux.has_exact_jacobians()
+            && self.order == 2
+            && self.limiter == LimiterKind::Venkatakrishnan
+            && self.newton_half_slope_drop > 0.0
+            && self.residual_drop <= 0.1 * self.newton_half_slope_drop
+    }
+
     /// The defaults of the Euler model for a flux and time scheme: [`Default`] with
     /// the limiter, the CFL growth, the per-cell update limit, the preconditioner
     /// blend, its dissipation and its lag of that pair (the wave-speed smoothing, by
@@ -387,6 +412,7 @@ impl Default for Numerics {
             newton_krylov_tol: 1e-3,
             newton_krylov_restarts: 0,
             newton_preconditioner_lag: 1,
+            newton_half_slope_drop: Self::HALF_SLOPE_DROP,
             newton_switch: 0.02,
             newton_switch_drop: 0.0,
             newton_second_order: false,

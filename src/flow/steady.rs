@@ -290,13 +290,13 @@ fn march(
     let mut reference = state.reference_residual;
     let measure_reference = reference.is_none();
     let warm = start == Start::Warm;
-    let mut stepper = stepper::for_scheme(num.time_scheme, mesh, &pb.disc, num);
+    let mut stepper = stepper::for_scheme(num.time_scheme, mesh, num);
     // Newton marches the first-order start-up and the second-order transient with
     // LU-SGS: while the bow shock forms and settles, the update limit and the limiter,
     // not the linear solve, set the pace, and an LU-SGS iteration costs a few per
     // cent of a Newton one ([`Handover`]).
     let mut startup = (num.time_scheme == TimeScheme::Newton && !warm)
-        .then(|| stepper::for_scheme(TimeScheme::LuSgs, mesh, &pb.disc, num));
+        .then(|| stepper::for_scheme(TimeScheme::LuSgs, mesh, num));
     let mut handover = Handover::new(pb.viscous.is_none());
     let first_scheme = if startup.is_some() {
         TimeScheme::LuSgs

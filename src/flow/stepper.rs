@@ -49,15 +49,10 @@ pub trait Stepper {
 }
 
 /// The stepper of `scheme`.
-pub fn for_scheme(
-    scheme: TimeScheme,
-    mesh: &FluidMesh,
-    disc: &Discretization,
-    num: &Numerics,
-) -> Box<dyn Stepper> {
+pub fn for_scheme(scheme: TimeScheme, mesh: &FluidMesh, num: &Numerics) -> Box<dyn Stepper> {
     let nc = mesh.n_cells();
     match scheme {
-        TimeScheme::Newton => Box::new(NewtonStepper::new(mesh, disc, num.newton_krylov_dim)),
+        TimeScheme::Newton => Box::new(NewtonStepper::new(mesh, num.newton_krylov_dim)),
         TimeScheme::LuSgs => Box::new(LuSgsStepper::new(nc)),
         TimeScheme::Gmres => Box::new(GmresStepper {
             lusgs: LuSgsStepper::new(nc),

@@ -4,7 +4,7 @@
 //! machine's available memory is refused up front, with the estimate and the
 //! presets that would fit.
 
-use crate::case::{Case, MeshPreset};
+use crate::case::{Case, FlowSpec, MeshPreset};
 use crate::flow::TimeScheme;
 use crate::mesh::rod_solid::RodSolidResolution;
 use crate::resources::{
@@ -14,12 +14,16 @@ use crate::resources::{
 use crate::solid::SolverKind;
 
 /// Flow solver state, work arrays and the fluid mesh per cell, bytes: Newton keeps
-/// the assembled first-order block Jacobian with its ILU factor and 31 Krylov
-/// vectors in single precision (peak of `aerorod flow` 0.74 GB on the medium rod
-/// and 5.93 GB on the fine, 3.1 kB per cell; 3.6 kB on the coarse); the other
-/// schemes keep a few state arrays (≈ 2 kB per cell).
-fn flow_bytes_per_cell(scheme: TimeScheme) -> f64 {
-    match scheme {
+/// the assembled block Jacobian with its ILU factor and 31 Krylov vectors in single
+/// precision; its end-game's half-slope Jacobian (24.6 blocks per row against 7 for
+/// the first-order one) sets the peak of `aerorod flow`: 1.20 GB on the medium rod
+/// and 9.56 GB on the fine, 5.0 kB per cell (0.73 and 5.87 GB, 3.1 kB per cell,
+/// with the first-order Jacobian alone); the other schemes keep a few state arrays
+/// (≈ 2 kB per cell).
+fn flow_bytes_per_cell(flow: &FlowSpec) -> f64 {
+    let half_slope = !flow.model.is_viscous() && flow.numerics(1.0).half_slope_serves();
+    match flow.time_scheme {
+        TimeScheme::Newton if half_slope => 5.0e3,
         TimeScheme::Newton => 3.1e3,
         _ => 2e3,
     }
@@ -61,10 +65,7 @@ pub fn estimate(case: &Case, parts: Parts) -> MemoryEstimate {
         _ => estimate_solid_bytes(dofs),
     };
     MemoryEstimate {
-        flow: on(
-            parts.flow,
-            flow_bytes_per_cell(s.flow.time_scheme) * cells as f64,
-        ),
+        flow: on(parts.flow, flow_bytes_per_cell(&s.flow) * cells as f64),
         mesh_motion: on(parts.motion, estimate_motion_bytes(cells)),
         solid: on(parts.solid && dofs > 0, solid),
     }

@@ -22,7 +22,7 @@ use crate::io::checkpoint::{read_checkpoint, Checkpoint, CheckpointError};
 use crate::{flatten_vec3, to_vec3s, Vec3};
 
 /// Keys that may change between a run and its resumption (dotted case keys).
-const MAY_CHANGE: [&str; 37] = [
+const MAY_CHANGE: [&str; 38] = [
     "title",
     "flow.start_flux",
     "flow.max_iterations",
@@ -44,6 +44,7 @@ const MAY_CHANGE: [&str; 37] = [
     "flow.newton_krylov_tol",
     "flow.newton_krylov_restarts",
     "flow.newton_preconditioner_lag",
+    "flow.newton_half_slope_drop",
     "flow.preconditioner_dissipation",
     "flow.newton_switch",
     "flow.newton_switch_drop",

@@ -129,6 +129,11 @@ impl FluxScheme {
         }
     }
 
+    /// Whether [`Self::exact_jacobians`] knows the flux's Jacobians.
+    pub fn has_exact_jacobians(self) -> bool {
+        matches!(self, Self::Hll | Self::Rusanov)
+    }
+
     /// Whether the flux reads the shock sensor ω (else it need not be computed).
     pub fn uses_shock_sensor(self) -> bool {
         matches!(self, Self::Hllc | Self::AusmPlusUp)
