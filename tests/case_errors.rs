@@ -194,6 +194,12 @@ fn malformed_cases_fail_with_one_message_naming_the_key() {
             &["flow.wave_speed_smoothing", "[0, 1]"],
         ),
         (
+            "half_slope_drop_negative",
+            "max_iterations = 500",
+            "max_iterations = 500\nnewton_half_slope_drop = -1e-6",
+            &["flow.newton_half_slope_drop", "[0, 1)"],
+        ),
+        (
             "start_flux_unknown",
             "max_iterations = 500",
             "max_iterations = 500\nstart_flux = \"roe\"",
