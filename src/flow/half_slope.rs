@@ -1,12 +1,12 @@
 //! The half-slope Jacobian J_α = V/Δt + ∂R_α/∂U, the Newton–Krylov stepper's
-//! preconditioner once the limiter is frozen ([`super::newton`]). R_α is the
-//! second-order residual with the frozen Venkatakrishnan slopes scaled by α: α = 0
-//! is the first-order residual (whose Jacobian J₁ is [`super::jacobian`]'s), α = 1
-//! the residual itself. The block ILU(0) of J₁ is far from the second-order
-//! operator, and that of J₁ (α = 1) breaks down on the medium and fine rods; α = ½
-//! lies between, and its ILU(0) makes each GMRES step three times as effective on
-//! the coarse, medium and fine rods alike (docs/flow.md, *A Jacobian between the
-//! two orders*).
+//! preconditioner in the end-game (below `newton_half_slope_drop`,
+//! [`super::newton`]). R_α is the second-order residual with the limited
+//! Venkatakrishnan slopes, φ held fixed, scaled by α: α = 0 is the first-order
+//! residual (whose Jacobian J₁ is [`super::jacobian`]'s), α = 1 the residual
+//! itself. The block ILU(0) of J₁ is far from the second-order operator, and that
+//! of J₂ (α = 1) breaks down on the medium and fine rods; α = ½ lies between, and
+//! its ILU(0) makes each GMRES step about three times as effective on the coarse,
+//! medium and fine rods alike (docs/flow.md, *A Jacobian between the two orders*).
 //!
 //! The face state of cell c on face f is, per primitive variable v,
 //! q_cf = q_c + α φ_c Σ_f' β_ff' (q_f' − q_c), with β_ff' = (x_f − x_c)·L_c⁻¹ d_f' /
@@ -50,7 +50,7 @@ pub struct HalfSlopeJacobian {
 }
 
 /// The state J_α is taken at: the residual's workspace after R(U) (primitive
-/// states, ghosts, gradients, frozen limiter values and shock sensor).
+/// states, ghosts, gradients, limiter values and shock sensor).
 pub struct Linearisation<'a> {
     pub mesh: &'a FluidMesh,
     pub d: &'a Discretization,
