@@ -31,7 +31,7 @@ use rayon::prelude::*;
 use super::discretization::{neighbour_centroid, Discretization};
 use super::gas::{Gas, Prim};
 use super::ilu::split_by;
-use super::jacobian::{Block, BlockMatrix, FaceFlux, JacobianForm, Vec5};
+use super::jacobian::{one_sided_columns, Block, BlockMatrix, FaceFlux, JacobianForm, Vec5};
 use super::reconstruction::{prim_of, q_of};
 use super::residual::{ResidualOptions, Workspace};
 use super::shock_sensor::flux_face_sensor;
@@ -239,18 +239,7 @@ impl Linearisation<'_> {
         let n = &d.normal[g];
         let q = q_of(&self.ws.prim[c]);
         let ghost = |x: &[f64; 5]| q_of(&bc.ghost(gas, &prim_of(x), n, self.face.inf));
-        let g0 = ghost(&q);
-        let mut m = Block::zeros();
-        for k in 0..5 {
-            let h = 1e-7 * (q[k].abs() + 1e-2 * self.q_scale[k]);
-            let mut x = q;
-            x[k] += h;
-            let gk = ghost(&x);
-            for v in 0..5 {
-                m[(v, k)] = (gk[v] - g0[v]) / h;
-            }
-        }
-        m
+        one_sided_columns(&q, &self.q_scale, Vec5::from(ghost(&q)), ghost)
     }
 }
 

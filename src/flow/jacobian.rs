@@ -251,6 +251,24 @@ impl JacobianForm {
     }
 }
 
+/// The columns ∂G/∂x_k of G at `x` by one-sided differences from G(x) = `g0`, with
+/// steps h_k = 10⁻⁷ (|x_k| + 10⁻² s_k), `scale` = s.
+pub(super) fn one_sided_columns(
+    x: &[f64; 5],
+    scale: &[f64; 5],
+    g0: Vec5,
+    g: impl Fn(&[f64; 5]) -> [f64; 5],
+) -> Block {
+    let mut m = Block::zeros();
+    for k in 0..5 {
+        let h = 1e-7 * (x[k].abs() + 1e-2 * scale[k]);
+        let mut up = *x;
+        up[k] += h;
+        m.set_column(k, &((Vec5::from(g(&up)) - g0) / h));
+    }
+    m
+}
+
 /// The face flux and the differences of it.
 pub struct FaceFlux<'a> {
     pub gas: &'a Gas,
@@ -262,20 +280,9 @@ pub struct FaceFlux<'a> {
 }
 
 impl FaceFlux<'_> {
-    fn step(&self, u: &Cons, k: usize) -> f64 {
-        1e-7 * (u[k].abs() + 1e-2 * self.scale[k])
-    }
-
     /// The columns ∂G/∂U_k of G(U) at `u` by one-sided differences from G(u) = `g0`.
     fn columns(&self, u: &Cons, g0: Vec5, g: impl Fn(&Cons) -> Cons) -> Block {
-        let mut m = Block::zeros();
-        for k in 0..5 {
-            let h = self.step(u, k);
-            let mut up = *u;
-            up[k] += h;
-            m.set_column(k, &((Vec5::from(g(&up)) - g0) / h));
-        }
-        m
+        one_sided_columns(u, self.scale, g0, g)
     }
 
     /// [∂F̂/∂U_L, ∂F̂/∂U_R] of an internal face in the [`JacobianForm`] of `self`.

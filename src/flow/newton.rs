@@ -20,7 +20,6 @@ use super::gmres::{Krylov, NewtonSystem};
 use super::half_slope::{HalfSlopeJacobian, Linearisation};
 use super::ilu::BlockIlu;
 use super::jacobian::{BlockMatrix, FirstOrderJacobian, JacobianForm};
-use super::reconstruction::LimiterKind;
 use super::residual::Workspace;
 use super::stepper::{apply_update, local_diagonal, StepContext, Stepper};
 use super::viscous::diffusion_coefficients;
@@ -247,12 +246,11 @@ enum HalfSlopeState {
     Failed,
 }
 
-/// Whether J_½ applies to the residual `o`: second order with the Venkatakrishnan
-/// limiter (J_½ holds its φ fixed, frozen or not: near convergence a live φ
-/// hardly moves; van Albada's face slopes are not linearised there) and inviscid
-/// (J₁ carries the viscous approximation).
+/// Whether J_½ applies to this phase's residual `o` (the limiter and the flux are
+/// [`super::Numerics::half_slope_serves`]'s): second order and inviscid (J₁
+/// carries the viscous approximation).
 fn half_slope_fits(o: &super::ResidualOptions) -> bool {
-    o.second_order && o.limiter == LimiterKind::Venkatakrishnan && o.viscous.is_none()
+    o.second_order && o.viscous.is_none()
 }
 
 impl Stepper for NewtonStepper {

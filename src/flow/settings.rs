@@ -333,7 +333,9 @@ impl Numerics {
     }
 
     /// Whether the half-slope preconditioner can serve these solves: Newton at
-    /// second order with the Venkatakrishnan limiter, stopping at least a decade
+    /// second order with the Venkatakrishnan limiter (J_½ holds its φ fixed,
+    /// frozen or not: near convergence a live φ hardly moves; van Albada's face
+    /// slopes are not linearised there), stopping at least a decade
     /// below `newton_half_slope_drop` (for less its assembly and factorisation
     /// would serve a step or two, at 2.5 times the memory of J₁), for a flux
     /// with exact face Jacobians (Rusanov, HLL). For the others the differenced
